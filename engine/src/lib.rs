@@ -1,0 +1,9 @@
+//! `engine`: the numerical half of rubble.
+//!
+//! A reinforced-concrete frame is cut into rigid cuboid blocks tied by breakable
+//! concrete and steel springs (Discrete Element Method). Data flows one way:
+//! scene file -> `scene::Scene` -> [`model::Model`] -> `pipeline::Simulation`
+//! -> [`record::Frame`] -> a [`record::FrameSink`] (HDF5 recorder or a live channel).
+
+pub mod model;
+pub mod record;

@@ -1,0 +1,5 @@
+//! The discrete model: blocks, interfaces and the springs on them.
+
+pub mod blocks;
+
+pub use blocks::{BlockInfo, BlockSet};

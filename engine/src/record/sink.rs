@@ -1,0 +1,71 @@
+//! Where frames go: the HDF5 recorder, a live channel to the viewer, or both.
+
+use super::{Event, Frame, RecordingHeader, RunSummary};
+
+/// Error of a frame sink (disk full, viewer gone, ...).
+#[derive(Debug, thiserror::Error)]
+pub enum SinkError {
+    #[error("recording {path}: {message}")]
+    Recording { path: String, message: String },
+    #[error("live viewer disconnected")]
+    Disconnected,
+}
+
+/// Receives what a simulation produces, in order: frames and events as they
+/// happen, then the summary once. Implementations must not block the simulation
+/// for long (the HDF5 recorder hands frames to its own thread).
+pub trait FrameSink: Send {
+    fn frame(&mut self, frame: Frame) -> Result<(), SinkError>;
+    fn events(&mut self, events: &[Event]) -> Result<(), SinkError>;
+    /// Flushes and closes; the summary is written last.
+    fn finish(self: Box<Self>, summary: &RunSummary) -> Result<(), SinkError>;
+}
+
+/// Message of the live stream from an engine thread to the viewer.
+#[derive(Clone, Debug)]
+pub enum LiveMessage {
+    Header(Box<RecordingHeader>),
+    Frame(Box<Frame>),
+    Events(Vec<Event>),
+    Finished(Box<RunSummary>),
+}
+
+/// Streams frames in-process to a viewer through a channel.
+pub struct ChannelSink {
+    tx: crossbeam_channel::Sender<LiveMessage>,
+}
+
+impl ChannelSink {
+    /// Sends the header at once so the viewer can build its scene before frame 0.
+    pub fn new(
+        tx: crossbeam_channel::Sender<LiveMessage>,
+        header: &RecordingHeader,
+    ) -> Result<Self, SinkError> {
+        tx.send(LiveMessage::Header(Box::new(header.clone())))
+            .map_err(|_| SinkError::Disconnected)?;
+        Ok(ChannelSink { tx })
+    }
+}
+
+impl FrameSink for ChannelSink {
+    fn frame(&mut self, frame: Frame) -> Result<(), SinkError> {
+        self.tx
+            .send(LiveMessage::Frame(Box::new(frame)))
+            .map_err(|_| SinkError::Disconnected)
+    }
+
+    fn events(&mut self, events: &[Event]) -> Result<(), SinkError> {
+        if events.is_empty() {
+            return Ok(());
+        }
+        self.tx
+            .send(LiveMessage::Events(events.to_vec()))
+            .map_err(|_| SinkError::Disconnected)
+    }
+
+    fn finish(self: Box<Self>, summary: &RunSummary) -> Result<(), SinkError> {
+        self.tx
+            .send(LiveMessage::Finished(Box::new(summary.clone())))
+            .map_err(|_| SinkError::Disconnected)
+    }
+}

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs the system libraries rubble builds against, when they are missing.
+# Safe to run repeatedly; needs root (or sudo) only the first time.
+set -euo pipefail
+
+need=()
+# HDF5 (recording format): the hdf5-metno crate links the system library.
+if ! { [ -f /usr/include/hdf5/serial/hdf5.h ] || [ -f /usr/include/hdf5.h ]; }; then
+    need+=(libhdf5-dev pkg-config)
+fi
+command -v h5dump >/dev/null 2>&1 || need+=(hdf5-tools)
+# Off-screen rendering without a GPU: Mesa's software rasterisers (llvmpipe, lavapipe).
+if ! ldconfig -p 2>/dev/null | grep -q libvulkan.so.1; then
+    need+=(libvulkan1 mesa-vulkan-drivers)
+fi
+if ! ldconfig -p 2>/dev/null | grep -q libEGL.so.1; then
+    need+=(libegl1 libgl1-mesa-dri)
+fi
+# The window smoke test runs under a virtual X server.
+command -v xvfb-run >/dev/null 2>&1 || need+=(xvfb xauth)
+
+if [ ${#need[@]} -gt 0 ]; then
+    sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    echo "rubble setup: installing ${need[*]}" >&2
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${need[@]}" >&2
+fi

@@ -1,0 +1,1 @@
+//! Viewer crate: filled in by the viewer work.
