@@ -1,0 +1,33 @@
+//! Scene input: the TOML file an engineer writes, validated into SI data.
+//!
+//! `file` holds the raw serde structures with engineers' units in the key names;
+//! `validate` turns them into a [`Scene`] and reports every problem with the
+//! file, line and field ([`SceneError`]).
+
+mod error;
+mod file;
+mod locate;
+mod material;
+mod section;
+mod validate;
+
+pub use error::SceneError;
+pub use material::{ConcreteMaterial, SteelMaterial};
+pub use section::{Bar, Section, Stirrups};
+pub use validate::*;
+
+use std::path::Path;
+
+/// Reads and validates a scene file.
+pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
+        file: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    parse(&text, &path.display().to_string())
+}
+
+/// Validates scene text; `file` names it in error messages.
+pub fn parse(text: &str, file: &str) -> Result<Scene, SceneError> {
+    validate::validate(text, file)
+}
