@@ -6,6 +6,8 @@
 //! -> [`record::Frame`] -> a [`record::FrameSink`] (HDF5 recorder or a live channel).
 
 pub mod bond;
+pub mod dynamics;
 pub mod model;
+pub mod pipeline;
 pub mod record;
 pub mod scene;

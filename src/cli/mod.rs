@@ -5,7 +5,11 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 #[derive(Parser, Debug)]
-#[command(name = "rubble", version, about = "Collapse simulation of RC frames (DEM)")]
+#[command(
+    name = "rubble",
+    version,
+    about = "Collapse simulation of RC frames (DEM)"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,

@@ -1,7 +1,8 @@
 //! Constitutive laws of the zero-length springs tying adjacent blocks (paper §2.2).
 //!
-//! Every law works on deformations of one spring: `d` normal (positive = tension)
-//! and a shear vector in the interface plane. Forces are positive in tension.
+//! Every law works on the deformation of one spring in its interface frame:
+//! `d[0]` normal (positive = tension), `d[1..3]` shear in the plane. Forces are
+//! positive in tension.
 
 pub mod concrete;
 pub mod shear;
@@ -10,3 +11,79 @@ pub mod steel;
 pub use concrete::{ConcreteHistory, ConcreteLaw};
 pub use shear::{ShearHistory, ShearLaw};
 pub use steel::{SteelHistory, SteelLaw};
+
+use crate::record::SpringState;
+
+/// The law of one spring slot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SpringLaw {
+    Concrete {
+        normal: ConcreteLaw,
+        shear: ShearLaw,
+    },
+    Steel {
+        normal: SteelLaw,
+        shear: ShearLaw,
+    },
+    /// Padding slot of an interface with fewer springs than the stride.
+    Unused,
+}
+
+/// History of one spring, for either law.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SpringHistory {
+    pub concrete: ConcreteHistory,
+    pub steel: SteelHistory,
+    pub shear: ShearHistory,
+}
+
+impl SpringLaw {
+    /// Initial normal and shear stiffness [N/m]: the bound for stable steps and
+    /// the basis of stiffness-proportional dashpots.
+    pub fn initial_stiffness(&self) -> (f64, f64) {
+        match self {
+            SpringLaw::Concrete { normal, shear } => (normal.k0, shear.k),
+            SpringLaw::Steel { normal, shear } => (normal.k0, shear.k),
+            SpringLaw::Unused => (0.0, 0.0),
+        }
+    }
+
+    /// Force `[normal, shear1, shear2]` for deformation `d`, and the elastic
+    /// energy stored. With `linear`, the spring is linear elastic and unbreakable
+    /// (scenes without `spring_failure`).
+    #[inline]
+    pub fn update(
+        &self,
+        d: [f64; 3],
+        h: &mut SpringHistory,
+        state: &mut SpringState,
+        linear: bool,
+    ) -> ([f64; 3], f64) {
+        if linear {
+            let (kn, ks) = self.initial_stiffness();
+            let f = [kn * d[0], ks * d[1], ks * d[2]];
+            let e = 0.5 * (f[0] * d[0] + f[1] * d[1] + f[2] * d[2]);
+            return (f, e);
+        }
+        match self {
+            SpringLaw::Concrete { normal, shear } => {
+                let (fn_, en) = normal.force(d[0], &mut h.concrete, state);
+                if state.is_removed() {
+                    return ([0.0; 3], 0.0);
+                }
+                let cracked = *state == SpringState::Cracked;
+                let (fs, es) = shear.force([d[1], d[2]], fn_, cracked, &mut h.shear);
+                ([fn_, fs[0], fs[1]], en + es)
+            }
+            SpringLaw::Steel { normal, shear } => {
+                let (fn_, en) = normal.force(d[0], &mut h.steel, state);
+                if state.is_removed() {
+                    return ([0.0; 3], 0.0);
+                }
+                let (fs, es) = shear.force([d[1], d[2]], fn_, false, &mut h.shear);
+                ([fn_, fs[0], fs[1]], en + es)
+            }
+            SpringLaw::Unused => ([0.0; 3], 0.0),
+        }
+    }
+}

@@ -31,10 +31,7 @@ impl ShearLaw {
         cohesion_lost: bool,
         h: &mut ShearHistory,
     ) -> ([f64; 2], f64) {
-        let mut f = [
-            self.k * (s[0] - h.slip[0]),
-            self.k * (s[1] - h.slip[1]),
-        ];
+        let mut f = [self.k * (s[0] - h.slip[0]), self.k * (s[1] - h.slip[1])];
         let cohesion = if cohesion_lost { 0.0 } else { self.cohesion };
         let cap = cohesion + self.friction * (-f_n).max(0.0);
         let mag2 = f[0] * f[0] + f[1] * f[1];

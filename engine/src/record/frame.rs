@@ -104,6 +104,8 @@ pub enum BlockState {
     Yielded = 2,
     Broken = 3,
     FreeDebris = 4,
+    /// Destroyed by a blast (`remove`): no longer part of the model; not drawn.
+    Removed = 5,
 }
 
 impl BlockState {
@@ -114,6 +116,7 @@ impl BlockState {
             Self::Yielded,
             Self::Broken,
             Self::FreeDebris,
+            Self::Removed,
         ]
         .get(v as usize)
         .copied()
@@ -126,6 +129,7 @@ impl BlockState {
             BlockState::Yielded => "yielded",
             BlockState::Broken => "crushed/fractured",
             BlockState::FreeDebris => "free debris",
+            BlockState::Removed => "removed",
         }
     }
 }
@@ -254,8 +258,7 @@ impl Energies {
 
     /// Total that must stay constant; its drift is the balance error.
     pub fn balance(&self) -> f64 {
-        self.kinetic + self.potential + self.bond_work + self.damping + self.impact
-            + self.friction
+        self.kinetic + self.potential + self.bond_work + self.damping + self.impact + self.friction
             - self.input_work
     }
 }
@@ -355,9 +358,13 @@ pub struct StageTiming {
 pub enum RunStatus {
     Completed,
     /// Stopped by the user (Ctrl-C) at the given time.
-    Interrupted { time: f64 },
+    Interrupted {
+        time: f64,
+    },
     /// The state went non-finite; the message names block, time and stage.
-    NonFinite { message: String },
+    NonFinite {
+        message: String,
+    },
 }
 
 impl RunStatus {

@@ -47,7 +47,9 @@ fn step(item: &Item, path: &[Seg], best: &mut Option<usize>) {
     };
     match seg {
         Seg::Key(k) => {
-            let Some(t) = item.as_table_like() else { return };
+            let Some(t) = item.as_table_like() else {
+                return;
+            };
             if let Some((key, value)) = t.get_key_value(k) {
                 *best = key.span().map(|s| s.start).or(*best);
                 step(value, rest, best);

@@ -110,6 +110,8 @@ pub struct FrameSpec {
     /// Superimposed floor mass [kg/m²].
     pub floor_extra_mass: f64,
     pub foundation_depth: f64,
+    /// Where the frame is described, for errors found on the generated model.
+    pub origin: Origin,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -319,7 +321,10 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
     let c = Checker { file, text, doc };
 
     let end_time = c.positive(raw.scene.end_time_s, &at!["scene", "end_time_s"])?;
-    let output_interval = c.positive(raw.scene.output_interval_s, &at!["scene", "output_interval_s"])?;
+    let output_interval = c.positive(
+        raw.scene.output_interval_s,
+        &at!["scene", "output_interval_s"],
+    )?;
     if output_interval > end_time {
         return Err(c.err(
             &at!["scene", "output_interval_s"],
@@ -343,7 +348,9 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
             if !(sf > 0.0 && sf <= 1.0) {
                 return Err(c.err(
                     &at!["time_step", "safety_factor"],
-                    format!("must be in (0, 1], got {sf}: above 1 the explicit integration is unstable"),
+                    format!(
+                        "must be in (0, 1], got {sf}: above 1 the explicit integration is unstable"
+                    ),
                 ));
             }
             TimeStep::SafetyFactor(sf)
@@ -369,7 +376,10 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
         let duration = c.positive(s.duration_s, &at!["settling", "duration_s"])?;
         let ramp = c.non_negative(s.ramp_s, &at!["settling", "ramp_s"])?;
         if ramp > duration {
-            return Err(c.err(&at!["settling", "ramp_s"], "ramp is longer than the settling phase"));
+            return Err(c.err(
+                &at!["settling", "ramp_s"],
+                "ramp is longer than the settling phase",
+            ));
         }
         Some(Settling {
             duration,
@@ -396,14 +406,35 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
         }
     };
     if m.lattice_refinement == 0 || m.lattice_refinement > 8 {
-        return Err(c.err(&at!["model", "lattice_refinement"], "must be between 1 and 8"));
+        return Err(c.err(
+            &at!["model", "lattice_refinement"],
+            "must be between 1 and 8",
+        ));
     }
     let lattice = LatticeSpec {
         refinement: m.lattice_refinement,
         placement,
-        shear_factor: c.ratio(m.shear_factor, 0.0, 1.0 + 1e-12, &at!["model", "shear_factor"], "")?,
-        concrete_poisson: c.ratio(m.concrete_poisson, -1.0, 0.5, &at!["model", "concrete_poisson"], "")?,
-        steel_poisson: c.ratio(m.steel_poisson, -1.0, 0.5, &at!["model", "steel_poisson"], "")?,
+        shear_factor: c.ratio(
+            m.shear_factor,
+            0.0,
+            1.0 + 1e-12,
+            &at!["model", "shear_factor"],
+            "",
+        )?,
+        concrete_poisson: c.ratio(
+            m.concrete_poisson,
+            -1.0,
+            0.5,
+            &at!["model", "concrete_poisson"],
+            "",
+        )?,
+        steel_poisson: c.ratio(
+            m.steel_poisson,
+            -1.0,
+            0.5,
+            &at!["model", "steel_poisson"],
+            "",
+        )?,
     };
 
     let mut loads = Vec::new();
@@ -420,7 +451,10 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
     for (i, e) in raw.events.iter().enumerate() {
         let time = c.non_negative(e.at_s, &at!["events", i, "at_s"])?;
         if time > end_time {
-            return Err(c.err(&at!["events", i, "at_s"], format!("event at {time} s is after the end time {end_time} s")));
+            return Err(c.err(
+                &at!["events", i, "at_s"],
+                format!("event at {time} s is after the end time {end_time} s"),
+            ));
         }
         let select = selection(&c, &e.select, &at!["events", i, "select"])?;
         let action = match (e.action.as_str(), e.velocity_m_s) {
@@ -428,10 +462,16 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
             ("cut", None) => EventAction::Cut,
             ("impulse", Some(v)) => EventAction::Impulse(Vector3::from(v)),
             ("impulse", None) => {
-                return Err(c.err(&at!["events", i, "action"], "an `impulse` needs `velocity_m_s = [vx, vy, vz]`"));
+                return Err(c.err(
+                    &at!["events", i, "action"],
+                    "an `impulse` needs `velocity_m_s = [vx, vy, vz]`",
+                ));
             }
             ("remove" | "cut", Some(_)) => {
-                return Err(c.err(&at!["events", i, "velocity_m_s"], "only an `impulse` takes a velocity"));
+                return Err(c.err(
+                    &at!["events", i, "velocity_m_s"],
+                    "only an `impulse` takes a velocity",
+                ));
             }
             (other, _) => {
                 return Err(c.err(
@@ -440,7 +480,11 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
                 ));
             }
         };
-        events.push(EventSpec { time, select, action });
+        events.push(EventSpec {
+            time,
+            select,
+            action,
+        });
     }
 
     let ground_motion = match &raw.ground_motion {
@@ -471,7 +515,10 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
 fn materials(
     c: &Checker,
     raw: &RawMaterials,
-) -> R<(Vec<(String, ConcreteMaterial, f64, f64)>, Vec<(String, SteelMaterial)>)> {
+) -> R<(
+    Vec<(String, ConcreteMaterial, f64, f64)>,
+    Vec<(String, SteelMaterial)>,
+)> {
     let mut concrete = Vec::new();
     for (name, m) in &raw.concrete {
         let p = |k: &str| at!["materials", "concrete", name.clone(), k];
@@ -479,13 +526,22 @@ fn materials(
         let ft = c.positive(m.ft_mpa, &p("ft_mpa"))?;
         let ec = c.positive(m.ec_mpa, &p("ec_mpa"))?;
         if fc > 200.0 {
-            return Err(c.err(&p("fc_mpa"), format!("{fc} MPa is not a concrete strength: the unit is MPa")));
+            return Err(c.err(
+                &p("fc_mpa"),
+                format!("{fc} MPa is not a concrete strength: the unit is MPa"),
+            ));
         }
         if ec < 1000.0 {
-            return Err(c.err(&p("ec_mpa"), format!("{ec} MPa is far too low for concrete: the unit is MPa (e.g. 30000)")));
+            return Err(c.err(
+                &p("ec_mpa"),
+                format!("{ec} MPa is far too low for concrete: the unit is MPa (e.g. 30000)"),
+            ));
         }
         if ft >= fc {
-            return Err(c.err(&p("ft_mpa"), "tensile strength must be below the compressive strength"));
+            return Err(c.err(
+                &p("ft_mpa"),
+                "tensile strength must be below the compressive strength",
+            ));
         }
         let eps_co = c.ratio(m.eps_co, 0.0, 0.05, &p("eps_co"), " (a strain, e.g. 0.002)")?;
         let eps_cu = c.ratio(m.eps_cu, 0.0, 0.1, &p("eps_cu"), " (a strain, e.g. 0.0033)")?;
@@ -500,7 +556,10 @@ fn materials(
         }
         let density = c.positive(m.density_kg_m3, &p("density_kg_m3"))?;
         if !(500.0..=10000.0).contains(&density) {
-            return Err(c.err(&p("density_kg_m3"), format!("{density} kg/m³ is not a concrete density")));
+            return Err(c.err(
+                &p("density_kg_m3"),
+                format!("{density} kg/m³ is not a concrete density"),
+            ));
         }
         let mat = ConcreteMaterial {
             fc: fc * 1e6,
@@ -523,18 +582,36 @@ fn materials(
         let fy = c.positive(m.fy_mpa, &p("fy_mpa"))?;
         let es = c.positive(m.es_mpa, &p("es_mpa"))?;
         if fy > 3000.0 {
-            return Err(c.err(&p("fy_mpa"), format!("{fy} MPa is not a steel yield strength: the unit is MPa")));
+            return Err(c.err(
+                &p("fy_mpa"),
+                format!("{fy} MPa is not a steel yield strength: the unit is MPa"),
+            ));
         }
         if es < 10_000.0 {
-            return Err(c.err(&p("es_mpa"), format!("{es} MPa is far too low for steel: the unit is MPa (e.g. 200000)")));
+            return Err(c.err(
+                &p("es_mpa"),
+                format!("{es} MPa is far too low for steel: the unit is MPa (e.g. 200000)"),
+            ));
         }
         steel.push((
             name.clone(),
             SteelMaterial {
                 fy: fy * 1e6,
                 es: es * 1e6,
-                hardening: c.ratio(m.hardening, -1e-12, 1.0, &p("hardening"), " (post-yield stiffness ratio)")?,
-                eps_su: c.ratio(m.eps_su, fy / es, 1.0, &p("eps_su"), " (must exceed the yield strain)")?,
+                hardening: c.ratio(
+                    m.hardening,
+                    -1e-12,
+                    1.0,
+                    &p("hardening"),
+                    " (post-yield stiffness ratio)",
+                )?,
+                eps_su: c.ratio(
+                    m.eps_su,
+                    fy / es,
+                    1.0,
+                    &p("eps_su"),
+                    " (must exceed the yield strain)",
+                )?,
             },
         ));
     }
@@ -556,22 +633,39 @@ fn sections(
         let b = c.positive(s.b_mm, &p("b_mm"))? * 1e-3;
         let h = c.positive(s.h_mm, &p("h_mm"))? * 1e-3;
         if b > 10.0 || h > 10.0 {
-            return Err(c.err(&p("b_mm"), "section dimensions are in mm; this is over 10 m"));
+            return Err(c.err(
+                &p("b_mm"),
+                "section dimensions are in mm; this is over 10 m",
+            ));
         }
         let cover = c.non_negative(s.cover_mm, &p("cover_mm"))? * 1e-3;
         if 2.0 * cover >= b.min(h) {
             return Err(c.err(
                 &p("cover_mm"),
-                format!("cover {:.0} mm leaves no core in a {:.0} x {:.0} mm section", cover * 1e3, b * 1e3, h * 1e3),
+                format!(
+                    "cover {:.0} mm leaves no core in a {:.0} x {:.0} mm section",
+                    cover * 1e3,
+                    b * 1e3,
+                    h * 1e3
+                ),
             ));
         }
-        let Some((_, mat, cohesion, friction)) = concrete.iter().find(|(n, ..)| n == &s.concrete) else {
-            return Err(c.err(&p("concrete"), format!("no concrete named `{}` in [materials.concrete]", s.concrete)));
+        let Some((_, mat, cohesion, friction)) = concrete.iter().find(|(n, ..)| n == &s.concrete)
+        else {
+            return Err(c.err(
+                &p("concrete"),
+                format!("no concrete named `{}` in [materials.concrete]", s.concrete),
+            ));
         };
         let steel_mat = match &s.steel {
             Some(n) => match steel.iter().find(|(m, _)| m == n) {
                 Some((_, m)) => Some(*m),
-                None => return Err(c.err(&p("steel"), format!("no steel named `{n}` in [materials.steel]"))),
+                None => {
+                    return Err(c.err(
+                        &p("steel"),
+                        format!("no steel named `{n}` in [materials.steel]"),
+                    ));
+                }
             },
             None => None,
         };
@@ -597,7 +691,12 @@ fn sections(
         };
         let steel_mat = match (steel_mat, bars.is_empty()) {
             (Some(m), _) => m,
-            (None, true) => SteelMaterial { fy: 1.0, es: 1.0, hardening: 0.0, eps_su: 1.0 },
+            (None, true) => SteelMaterial {
+                fy: 1.0,
+                es: 1.0,
+                hardening: 0.0,
+                eps_su: 1.0,
+            },
             (None, false) => return Err(c.err(&p("steel"), "a section with bars needs `steel`")),
         };
         out.push(Section {
@@ -617,7 +716,15 @@ fn sections(
     Ok((out, names))
 }
 
-fn bars(c: &Checker, name: &str, rb: &RawBars, b: f64, h: f64, cover: f64, stirrup_d: f64) -> R<Vec<Bar>> {
+fn bars(
+    c: &Checker,
+    name: &str,
+    rb: &RawBars,
+    b: f64,
+    h: f64,
+    cover: f64,
+    stirrup_d: f64,
+) -> R<Vec<Bar>> {
     let p = |k: &str| at!["sections", name.to_string(), "bars", k];
     let d = c.positive(rb.diameter_mm, &p("diameter_mm"))? * 1e-3;
     // Bar centres sit inside the cover and the stirrup.
@@ -627,7 +734,15 @@ fn bars(c: &Checker, name: &str, rb: &RawBars, b: f64, h: f64, cover: f64, stirr
         return Err(c.err(&p("diameter_mm"), "bars do not fit inside the cover"));
     }
     let even = |n: u32, lo: f64, hi: f64| -> Vec<f64> {
-        (0..n).map(|k| if n == 1 { 0.5 * (lo + hi) } else { lo + (hi - lo) * k as f64 / (n - 1) as f64 }).collect()
+        (0..n)
+            .map(|k| {
+                if n == 1 {
+                    0.5 * (lo + hi)
+                } else {
+                    lo + (hi - lo) * k as f64 / (n - 1) as f64
+                }
+            })
+            .collect()
     };
     let mut out = Vec::new();
     match rb.layout.as_str() {
@@ -636,28 +751,57 @@ fn bars(c: &Checker, name: &str, rb: &RawBars, b: f64, h: f64, cover: f64, stirr
                 return Err(c.err(&p("layout"), "layout \"perimeter\" needs `count`"));
             };
             if n < 4 || n % 2 != 0 {
-                return Err(c.err(&p("count"), "a perimeter layout needs an even count of at least 4"));
+                return Err(c.err(
+                    &p("count"),
+                    "a perimeter layout needs an even count of at least 4",
+                ));
             }
             // Corners, then the rest shared between the faces by their length.
             let extra = (n - 4) / 2;
             let on_b = ((extra as f64) * ys / (ys + zs)).round() as u32;
             let on_h = extra - on_b;
             for y in even(on_b + 2, -ys, ys) {
-                out.push(Bar { y, z: -zs, diameter: d });
-                out.push(Bar { y, z: zs, diameter: d });
+                out.push(Bar {
+                    y,
+                    z: -zs,
+                    diameter: d,
+                });
+                out.push(Bar {
+                    y,
+                    z: zs,
+                    diameter: d,
+                });
             }
-            for z in even(on_h + 2, -zs, zs).into_iter().skip(1).take(on_h as usize) {
-                out.push(Bar { y: -ys, z, diameter: d });
-                out.push(Bar { y: ys, z, diameter: d });
+            for z in even(on_h + 2, -zs, zs)
+                .into_iter()
+                .skip(1)
+                .take(on_h as usize)
+            {
+                out.push(Bar {
+                    y: -ys,
+                    z,
+                    diameter: d,
+                });
+                out.push(Bar {
+                    y: ys,
+                    z,
+                    diameter: d,
+                });
             }
         }
         "top-bottom" => {
             let (Some(top), Some(bottom)) = (rb.top, rb.bottom) else {
-                return Err(c.err(&p("layout"), "layout \"top-bottom\" needs `top` and `bottom` bar counts"));
+                return Err(c.err(
+                    &p("layout"),
+                    "layout \"top-bottom\" needs `top` and `bottom` bar counts",
+                ));
             };
             for (n, z) in [(top, zs), (bottom, -zs)] {
                 if n < 2 {
-                    return Err(c.err(&p(if z > 0.0 { "top" } else { "bottom" }), "at least 2 bars (one per corner)"));
+                    return Err(c.err(
+                        &p(if z > 0.0 { "top" } else { "bottom" }),
+                        "at least 2 bars (one per corner)",
+                    ));
                 }
                 for y in even(n, -ys, ys) {
                     out.push(Bar { y, z, diameter: d });
@@ -666,14 +810,23 @@ fn bars(c: &Checker, name: &str, rb: &RawBars, b: f64, h: f64, cover: f64, stirr
         }
         "explicit" => {
             let Some(pos) = &rb.positions_mm else {
-                return Err(c.err(&p("layout"), "layout \"explicit\" needs `positions_mm = [[y, z], ...]`"));
+                return Err(c.err(
+                    &p("layout"),
+                    "layout \"explicit\" needs `positions_mm = [[y, z], ...]`",
+                ));
             };
             for (i, [y, z]) in pos.iter().enumerate() {
                 let (y, z) = (y * 1e-3, z * 1e-3);
-                if y.abs() + d / 2.0 > b / 2.0 - cover + 1e-9 || z.abs() + d / 2.0 > h / 2.0 - cover + 1e-9 {
+                if y.abs() + d / 2.0 > b / 2.0 - cover + 1e-9
+                    || z.abs() + d / 2.0 > h / 2.0 - cover + 1e-9
+                {
                     return Err(c.err(
                         &at!["sections", name.to_string(), "bars", "positions_mm", i],
-                        format!("bar at ({:.0}, {:.0}) mm does not fit inside the cover", y * 1e3, z * 1e3),
+                        format!(
+                            "bar at ({:.0}, {:.0}) mm does not fit inside the cover",
+                            y * 1e3,
+                            z * 1e3
+                        ),
                     ));
                 }
                 out.push(Bar { y, z, diameter: d });
@@ -689,7 +842,10 @@ fn bars(c: &Checker, name: &str, rb: &RawBars, b: f64, h: f64, cover: f64, stirr
     for (i, a) in out.iter().enumerate() {
         for bb in &out[i + 1..] {
             if ((a.y - bb.y).powi(2) + (a.z - bb.z).powi(2)).sqrt() < d {
-                return Err(c.err(&p("diameter_mm"), "bars overlap: too many or too thick for the section"));
+                return Err(c.err(
+                    &p("diameter_mm"),
+                    "bars overlap: too many or too thick for the section",
+                ));
             }
         }
     }
@@ -714,7 +870,10 @@ fn frame(c: &Checker, f: &RawFrame, sections: &[Section], names: &[String]) -> R
             .map(|(i, x)| {
                 let x = c.positive(*x, &at!["frame", key, i])?;
                 if x > 100.0 {
-                    return Err(c.err(&at!["frame", key, i], format!("{x} m: lengths here are in metres")));
+                    return Err(c.err(
+                        &at!["frame", key, i],
+                        format!("{x} m: lengths here are in metres"),
+                    ));
                 }
                 Ok(x)
             })
@@ -743,7 +902,9 @@ fn frame(c: &Checker, f: &RawFrame, sections: &[Section], names: &[String]) -> R
     let has_beams = !bays_x.is_empty() || !bays_y.is_empty();
     let beam = match (&f.beam_section, has_beams) {
         (Some(b), _) => find(b, &p("beam_section"))?,
-        (None, true) => return Err(c.err(&p("beam_section"), "a frame with bays needs `beam_section`")),
+        (None, true) => {
+            return Err(c.err(&p("beam_section"), "a frame with bays needs `beam_section`"));
+        }
         (None, false) => col,
     };
     let mut column_section = vec![col; ns];
@@ -766,7 +927,10 @@ fn frame(c: &Checker, f: &RawFrame, sections: &[Section], names: &[String]) -> R
         for t in targets {
             for &st in &a.storeys {
                 if st == 0 || st as usize > ns {
-                    return Err(c.err(&at!["frame", "assign", i, "storeys"], format!("storey {st} does not exist (1..={ns})")));
+                    return Err(c.err(
+                        &at!["frame", "assign", i, "storeys"],
+                        format!("storey {st} does not exist (1..={ns})"),
+                    ));
                 }
                 t[st as usize - 1] = s;
             }
@@ -776,9 +940,16 @@ fn frame(c: &Checker, f: &RawFrame, sections: &[Section], names: &[String]) -> R
     for (bays, key) in [(&bays_x, "bays_x_m"), (&bays_y, "bays_y_m")] {
         for (i, &bay) in bays.iter().enumerate() {
             for &cs in &column_section {
-                let w = if key == "bays_x_m" { sections[cs].b } else { sections[cs].h };
+                let w = if key == "bays_x_m" {
+                    sections[cs].b
+                } else {
+                    sections[cs].h
+                };
                 if bay <= w {
-                    return Err(c.err(&at!["frame", key, i], format!("bay of {bay} m is not wider than the column ({w} m)")));
+                    return Err(c.err(
+                        &at!["frame", key, i],
+                        format!("bay of {bay} m is not wider than the column ({w} m)"),
+                    ));
                 }
             }
         }
@@ -797,6 +968,7 @@ fn frame(c: &Checker, f: &RawFrame, sections: &[Section], names: &[String]) -> R
         slab_thickness,
         floor_extra_mass: c.non_negative(f.floor_extra_mass_kg_m2, &p("floor_extra_mass_kg_m2"))?,
         foundation_depth: c.positive(f.foundation_depth_m, &p("foundation_depth_m"))?,
+        origin: c.origin(&p("blocks_per_column")),
     })
 }
 
@@ -812,11 +984,20 @@ fn selection(c: &Checker, s: &RawSelect, p: &[Seg]) -> R<Selection> {
             MemberKind::ALL
                 .into_iter()
                 .find(|m| m.name() == k)
-                .ok_or_else(|| c.err(&sub("kind"), format!("unknown member kind `{k}`: use column, beam, joint, slab or foundation")))?,
+                .ok_or_else(|| {
+                    c.err(
+                        &sub("kind"),
+                        format!(
+                            "unknown member kind `{k}`: use column, beam, joint, slab or foundation"
+                        ),
+                    )
+                })?,
         ),
     };
     let storeys = match (s.storey, &s.storeys) {
-        (Some(_), Some(_)) => return Err(c.err(&sub("storeys"), "give `storey` or `storeys`, not both")),
+        (Some(_), Some(_)) => {
+            return Err(c.err(&sub("storeys"), "give `storey` or `storeys`, not both"));
+        }
         (Some(st), None) => Some(vec![st]),
         (None, Some(v)) => Some(v.clone()),
         (None, None) => None,
@@ -825,7 +1006,12 @@ fn selection(c: &Checker, s: &RawSelect, p: &[Seg]) -> R<Selection> {
         None => None,
         Some("bottom" | "start") => Some(MemberEnd::Bottom),
         Some("top" | "end") => Some(MemberEnd::Top),
-        Some(other) => return Err(c.err(&sub("end"), format!("unknown end `{other}`: use \"bottom\" or \"top\""))),
+        Some(other) => {
+            return Err(c.err(
+                &sub("end"),
+                format!("unknown end `{other}`: use \"bottom\" or \"top\""),
+            ));
+        }
     };
     let sel = Selection {
         kind,
@@ -844,18 +1030,28 @@ fn selection(c: &Checker, s: &RawSelect, p: &[Seg]) -> R<Selection> {
         && sel.line_y.is_none()
         && sel.blocks.is_none()
     {
-        return Err(c.err(p, "an empty selection would select every block; name a kind, storey, grid line or blocks"));
+        return Err(c.err(
+            p,
+            "an empty selection would select every block; name a kind, storey, grid line or blocks",
+        ));
     }
     Ok(sel)
 }
 
 fn ground_motion(c: &Checker, g: &RawGroundMotion) -> R<GroundMotionSpec> {
     let p = |k: &str| at!["ground_motion", k];
-    let dir = std::path::Path::new(c.file).parent().map(|d| d.to_path_buf()).unwrap_or_default();
+    let dir = std::path::Path::new(c.file)
+        .parent()
+        .map(|d| d.to_path_buf())
+        .unwrap_or_default();
     let resolve = |v: &Option<String>| -> Option<PathBuf> {
         v.as_ref().map(|s| {
             let path = PathBuf::from(s);
-            if path.is_absolute() { path } else { dir.join(path) }
+            if path.is_absolute() {
+                path
+            } else {
+                dir.join(path)
+            }
         })
     };
     let components = [resolve(&g.x), resolve(&g.y), resolve(&g.z)];

@@ -1,0 +1,3 @@
+//! Stability of the explicit integration.
+
+pub mod timestep;

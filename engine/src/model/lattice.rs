@@ -1,0 +1,223 @@
+//! Concrete lattices of a section and where their springs sit (paper Fig. 4,
+//! DESIGN §3.3).
+//!
+//! Default layout (the paper's figure is not available): the cover ring is cut
+//! into 4 corner pieces and 4 side strips (8 shell lattices), the core into a
+//! 4 x 2 grid with 4 along the longer side (8 core lattices). Refinement `r`
+//! splits each side strip into `r` pieces and the core into `4r x 2r`.
+
+use crate::record::SpringKind;
+use crate::scene::{Placement, Section};
+
+/// One lattice: its spring position (section coordinates, m), true area (m²) and
+/// whether it is shell or core.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cell {
+    pub y: f64,
+    pub z: f64,
+    pub area: f64,
+    pub kind: SpringKind,
+}
+
+/// A rectangle `[y0, y1] x [z0, z1]`.
+#[derive(Clone, Copy)]
+struct Rect(f64, f64, f64, f64);
+
+impl Rect {
+    fn area(&self) -> f64 {
+        (self.1 - self.0) * (self.3 - self.2)
+    }
+
+    fn centre(&self) -> (f64, f64) {
+        (0.5 * (self.0 + self.1), 0.5 * (self.2 + self.3))
+    }
+
+    /// Second moments about the section axes: `∫ y² dA`, `∫ z² dA`.
+    fn second_moments(&self) -> (f64, f64) {
+        let w = self.3 - self.2;
+        let h = self.1 - self.0;
+        (
+            w * (self.1.powi(3) - self.0.powi(3)) / 3.0,
+            h * (self.3.powi(3) - self.2.powi(3)) / 3.0,
+        )
+    }
+
+    /// Splits into `ny x nz` equal pieces.
+    fn grid(&self, ny: u32, nz: u32, out: &mut Vec<Rect>) {
+        let dy = (self.1 - self.0) / ny as f64;
+        let dz = (self.3 - self.2) / nz as f64;
+        for i in 0..ny {
+            for j in 0..nz {
+                let y0 = self.0 + dy * i as f64;
+                let z0 = self.2 + dz * j as f64;
+                out.push(Rect(y0, y0 + dy, z0, z0 + dz));
+            }
+        }
+    }
+}
+
+/// The concrete lattices of `section` at refinement `r` with the given placement.
+pub fn cells(section: &Section, refinement: u32, placement: Placement) -> Vec<Cell> {
+    let (b, h, c) = (section.b / 2.0, section.h / 2.0, section.cover);
+    let (bi, hi) = (b - c, h - c);
+    let r = refinement.max(1);
+    let mut shell = Vec::new();
+    // Corners.
+    for (y0, z0) in [(-b, -h), (bi, -h), (-b, hi), (bi, hi)] {
+        shell.push(Rect(y0, y0 + c, z0, z0 + c));
+    }
+    // Side strips along the width (top and bottom) and the depth (left, right).
+    Rect(-bi, bi, -h, -hi).grid(r, 1, &mut shell);
+    Rect(-bi, bi, hi, h).grid(r, 1, &mut shell);
+    Rect(-b, -bi, -hi, hi).grid(1, r, &mut shell);
+    Rect(bi, b, -hi, hi).grid(1, r, &mut shell);
+    let mut core = Vec::new();
+    let (ny, nz) = if bi >= hi {
+        (4 * r, 2 * r)
+    } else {
+        (2 * r, 4 * r)
+    };
+    Rect(-bi, bi, -hi, hi).grid(ny, nz, &mut core);
+
+    let mut out = Vec::with_capacity(shell.len() + core.len());
+    for (rects, kind) in [
+        (shell, SpringKind::ConcreteShell),
+        (core, SpringKind::ConcreteCore),
+    ] {
+        let (sy, sz) = match placement {
+            Placement::Centroid => (1.0, 1.0),
+            Placement::MomentPreserving => moment_scale(&rects),
+        };
+        for rect in rects {
+            let (y, z) = rect.centre();
+            out.push(Cell {
+                y: y * sy,
+                z: z * sz,
+                area: rect.area(),
+                kind,
+            });
+        }
+    }
+    out
+}
+
+/// Scale factors on spring positions that make the point springs of a part keep
+/// the part's true second moments about both axes. Centroids miss each cell's
+/// own `A w²/12`; scaling outward from the (symmetric) section centre restores
+/// it without moving the centroid of the part.
+fn moment_scale(rects: &[Rect]) -> (f64, f64) {
+    let (mut true_y, mut true_z, mut point_y, mut point_z) = (0.0, 0.0, 0.0, 0.0);
+    for r in rects {
+        let (iy, iz) = r.second_moments();
+        let (y, z) = r.centre();
+        true_y += iy;
+        true_z += iz;
+        point_y += r.area() * y * y;
+        point_z += r.area() * z * z;
+    }
+    let scale = |t: f64, p: f64| if p > 0.0 { (t / p).sqrt() } else { 1.0 };
+    (scale(true_y, point_y), scale(true_z, point_z))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{ConcreteMaterial, SteelMaterial};
+
+    fn section(b: f64, h: f64, cover: f64) -> Section {
+        Section {
+            name: "test".into(),
+            b,
+            h,
+            cover,
+            concrete: ConcreteMaterial {
+                fc: 20e6,
+                ft: 2e6,
+                ec: 30e9,
+                eps_co: 0.002,
+                eps_cu: 0.0033,
+                density: 2500.0,
+            },
+            steel: SteelMaterial {
+                fy: 335e6,
+                es: 200e9,
+                hardening: 0.01,
+                eps_su: 0.1,
+            },
+            bars: vec![],
+            stirrups: None,
+            cohesion: 1e6,
+            friction: 0.6,
+        }
+    }
+
+    /// Σ A y² (about the depth axis, i.e. bending with y lever arms) / true I.
+    fn moment_ratio(cells: &[Cell], s: &Section) -> (f64, f64) {
+        let iy: f64 = cells.iter().map(|c| c.area * c.y * c.y).sum();
+        let iz: f64 = cells.iter().map(|c| c.area * c.z * c.z).sum();
+        (
+            iy / (s.h * s.b.powi(3) / 12.0),
+            iz / (s.b * s.h.powi(3) / 12.0),
+        )
+    }
+
+    #[test]
+    fn default_layout_is_8_plus_8_covering_the_section() {
+        let s = section(0.5, 0.5, 0.03);
+        let cells = cells(&s, 1, Placement::Centroid);
+        let shell = cells
+            .iter()
+            .filter(|c| c.kind == SpringKind::ConcreteShell)
+            .count();
+        let core = cells
+            .iter()
+            .filter(|c| c.kind == SpringKind::ConcreteCore)
+            .count();
+        assert_eq!((shell, core), (8, 8));
+        let area: f64 = cells.iter().map(|c| c.area).sum();
+        assert!((area - 0.25).abs() < 1e-12);
+        let cy: f64 = cells.iter().map(|c| c.area * c.y).sum();
+        assert!(cy.abs() < 1e-12, "centroid stays at the centre");
+    }
+
+    #[test]
+    fn centroid_placement_loses_second_moment_and_converges_with_refinement() {
+        let s = section(0.5, 0.5, 0.03);
+        let (r1, _) = moment_ratio(&cells(&s, 1, Placement::Centroid), &s);
+        let (r2, _) = moment_ratio(&cells(&s, 2, Placement::Centroid), &s);
+        let (r4, _) = moment_ratio(&cells(&s, 4, Placement::Centroid), &s);
+        // About 80–90 % at the paper's 8 + 8 count (DESIGN §3.3).
+        assert!(r1 > 0.80 && r1 < 0.92, "8+8 keeps {r1}");
+        assert!(r1 < r2 && r2 < r4 && r4 < 1.0);
+        assert!(
+            1.0 - r4 < (1.0 - r1) / 4.0,
+            "error falls at least like 1/r: {r1} {r4}"
+        );
+    }
+
+    #[test]
+    fn moment_preserving_placement_keeps_both_second_moments() {
+        for (b, h) in [(0.5, 0.5), (0.25, 0.6), (0.6, 0.3)] {
+            let s = section(b, h, 0.03);
+            let (ry, rz) = moment_ratio(&cells(&s, 1, Placement::MomentPreserving), &s);
+            assert!(
+                (ry - 1.0).abs() < 1e-12 && (rz - 1.0).abs() < 1e-12,
+                "{b}x{h}: {ry} {rz}"
+            );
+        }
+    }
+
+    #[test]
+    fn core_grid_runs_four_along_the_longer_side() {
+        let s = section(0.25, 0.6, 0.03);
+        let core: Vec<_> = cells(&s, 1, Placement::Centroid)
+            .into_iter()
+            .filter(|c| c.kind == SpringKind::ConcreteCore)
+            .collect();
+        let mut zs: Vec<f64> = core.iter().map(|c| (c.z * 1e6).round()).collect();
+        zs.dedup();
+        zs.sort_by(f64::total_cmp);
+        zs.dedup();
+        assert_eq!(zs.len(), 4);
+    }
+}

@@ -1,0 +1,393 @@
+//! The simulation: the world, the ordered stages the scene calls for, the time
+//! loop with settling, output, energy bookkeeping and non-finite checks.
+
+pub mod stage;
+pub mod stages;
+pub mod world;
+
+mod output;
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use nalgebra::Vector3;
+
+pub use stage::{Stage, StageError, Timed};
+pub use world::{GroundState, Phase, World};
+
+use crate::dynamics::timestep::{self, StepEstimate};
+use crate::model::Model;
+use crate::record::{FrameSink, RecordingHeader, RunStatus, RunSummary, StageTiming};
+use crate::scene::{EventAction, Scene, SceneError, Settling, TimeStep};
+use stages::events::{Action, Scheduled};
+
+/// Shortest critical step accepted [s]: below it a run would take millions of
+/// steps per second of simulated time; the model is refused instead.
+pub const MIN_CRITICAL_STEP: f64 = 1e-7;
+
+/// Upper bound on the step once springs are gone and nothing limits it [s]:
+/// free debris and impacts are resolved at this rate at most.
+pub const MAX_STEP: f64 = 1e-3;
+
+/// Progress of a running simulation, for progress bars.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    pub time: f64,
+    pub end_time: f64,
+    pub start_time: f64,
+    pub steps: u64,
+    pub broken_springs: u32,
+    pub wall_seconds: f64,
+}
+
+/// A simulation built from a scene: state plus the stages it calls for.
+pub struct Simulation {
+    pub world: World,
+    stages: Vec<Timed>,
+    header: RecordingHeader,
+    time_step: TimeStep,
+    beta: f64,
+    end_time: f64,
+    output_interval: f64,
+    settling: Option<Settling>,
+    estimate: StepEstimate,
+    steps_since_estimate: u64,
+    /// Step chosen from the estimate; the loop shortens single steps to land on
+    /// output instants.
+    nominal_dt: f64,
+    output: output::Output,
+}
+
+impl Simulation {
+    /// Builds the simulation of `scene` on its generated `model`.
+    pub fn new(scene: &Scene, model: Model) -> Result<Simulation, SceneError> {
+        let header = RecordingHeader {
+            scene_name: scene.name.clone(),
+            scene_text: scene.text.clone(),
+            model: model.record(),
+            output_interval: scene.output_interval,
+        };
+        let mut loads = Vec::new();
+        for l in &scene.loads {
+            let blocks = model.select(&l.select)?;
+            let share = l.force / blocks.len() as f64;
+            loads.extend(blocks.into_iter().map(|b| (b, share)));
+        }
+        let mut scheduled = Vec::new();
+        for e in &scene.events {
+            scheduled.push(Scheduled {
+                time: e.time,
+                blocks: model.select(&e.select)?,
+                action: match &e.action {
+                    EventAction::Remove => Action::Remove,
+                    EventAction::Cut => Action::Cut,
+                    EventAction::Impulse(v) => Action::Impulse(*v),
+                },
+            });
+        }
+        let (n_blocks, n_ifaces) = (model.blocks.len(), model.interfaces.len());
+        let mut world = World::new(model);
+        let fx = &scene.effects;
+        if fx.gravity {
+            world.gravity = Vector3::new(0.0, 0.0, -crate::scene::G);
+        }
+
+        let mut list: Vec<Box<dyn Stage>> = vec![Box::new(stages::integrate::Drift)];
+        if !scheduled.is_empty() {
+            list.push(Box::new(stages::events::Events::new(scheduled)));
+        }
+        if fx.gravity {
+            list.push(Box::new(stages::gravity::Gravity));
+        }
+        if !loads.is_empty() {
+            list.push(Box::new(stages::loads::PointLoads::new(loads)));
+        }
+        if n_ifaces > 0 {
+            list.push(Box::new(stages::bonds::Bonds::new(
+                !fx.spring_failure,
+                fx.stiffness_damping,
+                n_ifaces,
+                n_blocks,
+            )));
+        }
+        if fx.mass_damping > 0.0 || scene.settling.is_some_and(|s| s.damping > 0.0) {
+            list.push(Box::new(stages::damping::MassDamping {
+                alpha: fx.mass_damping,
+            }));
+        }
+        list.push(Box::new(stages::integrate::Kick));
+
+        let estimate = timestep::estimate(&world, fx.stiffness_damping);
+        if estimate.critical < MIN_CRITICAL_STEP {
+            let blk = estimate.limiting_block.unwrap_or(0);
+            return Err(scene.frame.origin.error(format!(
+                    "{} is so small or thin next to its springs that the stable step would be {:.2e} s \
+                     (under {MIN_CRITICAL_STEP:.0e} s); use fewer blocks per member or larger sections",
+                    world.describe_block(blk),
+                    estimate.critical
+                )));
+        }
+        let mut sim = Simulation {
+            world,
+            stages: list.into_iter().map(Timed::new).collect(),
+            header,
+            time_step: scene.time_step.clone(),
+            beta: fx.stiffness_damping,
+            end_time: scene.end_time,
+            output_interval: scene.output_interval,
+            settling: if fx.gravity || !scene.loads.is_empty() {
+                scene.settling
+            } else {
+                None
+            },
+            estimate,
+            steps_since_estimate: 0,
+            nominal_dt: 0.0,
+            output: output::Output::default(),
+        };
+        sim.nominal_dt = sim.choose_step()?;
+        sim.world.dt = sim.nominal_dt;
+        Ok(sim)
+    }
+
+    /// The recording header (static model, scene text).
+    pub fn header(&self) -> &RecordingHeader {
+        &self.header
+    }
+
+    /// Names of the stages in the order they run.
+    pub fn stage_names(&self) -> Vec<&'static str> {
+        self.stages.iter().map(|t| t.stage.name()).collect()
+    }
+
+    /// Adds a stage before the second half kick (contacts come after it).
+    pub fn insert_stage(&mut self, stage: Box<dyn Stage>, after_kick: bool) {
+        let kick = self.stages.len() - 1;
+        let at = if after_kick { self.stages.len() } else { kick };
+        self.stages.insert(at, Timed::new(stage));
+    }
+
+    /// The step in use [s].
+    pub fn time_step(&self) -> f64 {
+        self.nominal_dt
+    }
+
+    /// Estimated critical step (safety factor 1) at the current state.
+    pub fn estimate(&self) -> StepEstimate {
+        self.estimate
+    }
+
+    fn choose_step(&self) -> Result<f64, SceneError> {
+        let crit = self.estimate.critical;
+        match &self.time_step {
+            TimeStep::SafetyFactor(sf) => Ok((crit * sf).min(MAX_STEP).min(self.output_interval)),
+            TimeStep::Fixed { step, origin } => {
+                if *step > crit * (1.0 + 1e-12) {
+                    let who = self
+                        .estimate
+                        .limiting_block
+                        .map(|b| self.world.describe_block(b))
+                        .unwrap_or_default();
+                    Err(origin.error(format!(
+                        "step {step:.3e} s is above the stability limit {crit:.3e} s (set by {who}); \
+                         use at most {crit:.3e} s or a `safety_factor`"
+                    )))
+                } else {
+                    Ok(*step)
+                }
+            }
+        }
+    }
+
+    /// Re-estimates the step after springs broke (the larger step of a softer
+    /// model is always safe to keep, so this runs at most every 100 steps).
+    fn refresh_step(&mut self) {
+        self.steps_since_estimate += 1;
+        if !self.world.topology_changed || self.steps_since_estimate < 100 {
+            return;
+        }
+        self.world.topology_changed = false;
+        self.steps_since_estimate = 0;
+        self.estimate = timestep::estimate(&self.world, self.beta);
+        if let TimeStep::SafetyFactor(sf) = self.time_step {
+            self.nominal_dt = (self.estimate.critical * sf)
+                .min(MAX_STEP)
+                .min(self.output_interval);
+        }
+    }
+
+    /// One step through every stage; checks the state stays finite.
+    pub fn step(&mut self) -> Result<(), StageError> {
+        for t in &mut self.stages {
+            t.run(&mut self.world)?;
+            if let Some(msg) = non_finite(&self.world) {
+                return Err(StageError(format!(
+                    "non-finite state at t = {:.6} s after stage `{}`: {msg}",
+                    self.world.time,
+                    t.stage.name()
+                )));
+            }
+        }
+        self.refresh_step();
+        Ok(())
+    }
+
+    /// Runs settling (if any) and the main phase to the end time, sending frames
+    /// to `sinks`. Stops early, with a readable record, on `stop` or a
+    /// non-finite state. Returns the summary (also sent to the sinks).
+    pub fn run(
+        &mut self,
+        sinks: &mut Vec<Box<dyn FrameSink>>,
+        stop: &AtomicBool,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> RunSummary {
+        let wall = Instant::now();
+        let start_time = -self.settling.map_or(0.0, |s| s.duration);
+        self.world.time = start_time;
+        let mut status = RunStatus::Completed;
+        let mut min_dt = self.nominal_dt;
+        let mut last_progress = Instant::now();
+        let mut next_output = start_time;
+        if let Some(s) = self.settling {
+            self.world.phase = Phase::Settling;
+            self.world.settling_damping = s.damping;
+        }
+        self.output.begin(&self.world);
+        let mut main_started = self.settling.is_none();
+        loop {
+            // Settling: ramp the static loads, then hand over at t = 0.
+            if let Some(s) = self.settling.filter(|_| !main_started) {
+                let since = self.world.time - start_time;
+                self.world.load_scale = if s.ramp > 0.0 {
+                    (since / s.ramp).min(1.0)
+                } else {
+                    1.0
+                };
+                if self.world.time >= -1e-12 {
+                    main_started = true;
+                    self.world.phase = Phase::Main;
+                    self.world.settling_damping = 0.0;
+                    self.world.load_scale = 1.0;
+                    self.world.time = 0.0;
+                    self.output.start_main(&mut self.world);
+                    next_output = 0.0;
+                }
+            } else if !main_started {
+                main_started = true;
+            }
+            if self.world.time >= next_output - 1e-9 * self.output_interval {
+                if let Err(e) = self.output.emit(&mut self.world, sinks) {
+                    status = RunStatus::NonFinite {
+                        message: format!("recording failed: {e}"),
+                    };
+                    break;
+                }
+                next_output += self.output_interval;
+            }
+            if self.world.time >= self.end_time - 1e-9 * self.output_interval {
+                break;
+            }
+            if stop.load(Ordering::Relaxed) {
+                status = RunStatus::Interrupted {
+                    time: self.world.time,
+                };
+                break;
+            }
+            // Land exactly on output instants and on t = 0.
+            let mut target = next_output.min(self.end_time);
+            if self.world.time < 0.0 {
+                target = target.min(0.0);
+            }
+            let gap = target - self.world.time;
+            self.world.dt = if gap > 0.0 {
+                self.nominal_dt.min(gap)
+            } else {
+                self.nominal_dt
+            };
+            min_dt = min_dt.min(self.nominal_dt);
+            let r = self.step();
+            if let Err(e) = r {
+                // Keep what happened up to the failure: one last frame.
+                let _ = self.output.emit(&mut self.world, sinks);
+                status = RunStatus::NonFinite { message: e.0 };
+                break;
+            }
+            if last_progress.elapsed().as_secs_f64() > 0.1 {
+                last_progress = Instant::now();
+                progress(&self.progress(start_time, wall));
+            }
+        }
+        progress(&self.progress(start_time, wall));
+        let summary = RunSummary {
+            status,
+            steps: self.world.step,
+            wall_seconds: wall.elapsed().as_secs_f64(),
+            time_step: min_dt,
+            end_time: self.world.time,
+            broken_springs: self.world.counters.broken_springs,
+            separations: self.world.counters.separations,
+            energy_error: self.output.energy_error(),
+            stages: self.timings(),
+            metrics: Vec::new(),
+        };
+        let _ = self.output.flush_events(&mut self.world, sinks);
+        summary
+    }
+
+    fn progress(&self, start_time: f64, wall: Instant) -> Progress {
+        Progress {
+            time: self.world.time,
+            end_time: self.end_time,
+            start_time,
+            steps: self.world.step,
+            broken_springs: self.world.counters.broken_springs,
+            wall_seconds: wall.elapsed().as_secs_f64(),
+        }
+    }
+
+    /// Wall time per stage (stages sharing a name are merged), plus output.
+    pub fn timings(&self) -> Vec<StageTiming> {
+        let mut out: Vec<StageTiming> = Vec::new();
+        for t in &self.stages {
+            let s = t.timing();
+            match out.iter_mut().find(|o| o.name == s.name) {
+                Some(o) => {
+                    o.seconds += s.seconds;
+                    o.calls = o.calls.max(s.calls);
+                }
+                None => out.push(s),
+            }
+        }
+        out.push(self.output.timing());
+        out
+    }
+}
+
+/// First non-finite block quantity, described; `None` when all is finite.
+fn non_finite(w: &World) -> Option<String> {
+    let b = &w.blocks;
+    let sum = |v: &[Vector3<f64>]| v.iter().fold(0.0, |s, x| s + x.x + x.y + x.z);
+    let total = sum(&b.position)
+        + sum(&b.velocity)
+        + sum(&b.force)
+        + sum(&b.angular_momentum)
+        + sum(&b.torque);
+    if total.is_finite() {
+        return None;
+    }
+    for i in 0..b.len() {
+        for (what, v) in [
+            ("position", b.position[i]),
+            ("velocity", b.velocity[i]),
+            ("force", b.force[i]),
+            ("angular momentum", b.angular_momentum[i]),
+            ("torque", b.torque[i]),
+        ] {
+            if !v.iter().all(|x| x.is_finite()) {
+                return Some(format!("{} has {what} {v:?}", w.describe_block(i)));
+            }
+        }
+    }
+    // Finite values whose sum overflowed: not an error.
+    None
+}

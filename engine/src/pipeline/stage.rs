@@ -1,0 +1,51 @@
+//! The step as an ordered list of stages (YADE's engine list): each does one
+//! effect, is built only when the scene calls for it, and is timed.
+
+use std::time::{Duration, Instant};
+
+use super::world::World;
+use crate::record::StageTiming;
+
+/// A stage failed; the simulation stops with this message.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct StageError(pub String);
+
+/// One effect of the step.
+pub trait Stage: Send {
+    fn name(&self) -> &'static str;
+    fn run(&mut self, world: &mut World) -> Result<(), StageError>;
+}
+
+/// A stage with its accumulated wall time.
+pub struct Timed {
+    pub stage: Box<dyn Stage>,
+    pub elapsed: Duration,
+    pub calls: u64,
+}
+
+impl Timed {
+    pub fn new(stage: Box<dyn Stage>) -> Self {
+        Timed {
+            stage,
+            elapsed: Duration::ZERO,
+            calls: 0,
+        }
+    }
+
+    pub fn run(&mut self, world: &mut World) -> Result<(), StageError> {
+        let t0 = Instant::now();
+        let r = self.stage.run(world);
+        self.elapsed += t0.elapsed();
+        self.calls += 1;
+        r
+    }
+
+    pub fn timing(&self) -> StageTiming {
+        StageTiming {
+            name: self.stage.name().to_string(),
+            seconds: self.elapsed.as_secs_f64(),
+            calls: self.calls,
+        }
+    }
+}

@@ -1,0 +1,326 @@
+//! Bond forces: every active interface evaluates its springs in parallel
+//! (DESIGN §3.3). Geometry is exact for large rotations: the deformation of a
+//! spring at `(y, z)` on the interface plane is `δ = d0 + y D1 + z D2`, with `d0`
+//! the gap between the two anchor points and `D1, D2` the difference of the
+//! rotated in-plane axes of the two blocks, so each spring costs a few scalar
+//! multiply-adds and its law. Allocation-free: outputs go to arrays sized once.
+
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use rayon::prelude::*;
+
+use crate::bond::SpringLaw;
+use crate::pipeline::stage::{Stage, StageError};
+use crate::pipeline::world::World;
+use crate::record::{Event, EventCause, SpringState};
+
+/// Interfaces per rayon task.
+const CHUNK: usize = 64;
+
+/// Result of one interface for the gather pass.
+#[derive(Clone, Copy, Debug, Default)]
+struct Out {
+    force_a: Vector3<f64>,
+    torque_a: Vector3<f64>,
+    torque_b: Vector3<f64>,
+    /// Elastic energy stored in the interface's springs [J].
+    strain: f64,
+    /// Power dissipated by the dashpots [W].
+    dashpot: f64,
+    /// A spring changed state (event to report).
+    changed: bool,
+}
+
+pub struct Bonds {
+    /// Linear elastic, unbreakable springs (`spring_failure = false`).
+    linear: bool,
+    /// Stiffness-proportional dashpot coefficient `β` [s].
+    beta: f64,
+    out: Vec<Out>,
+    /// Per block: bond force/torque of the previous step and the pose then,
+    /// for the trapezoidal work of the bonds.
+    prev_force: Vec<Vector3<f64>>,
+    prev_torque: Vec<Vector3<f64>>,
+    prev_position: Vec<Vector3<f64>>,
+    prev_orientation: Vec<UnitQuaternion<f64>>,
+    started: bool,
+}
+
+impl Bonds {
+    pub fn new(linear: bool, beta: f64, interfaces: usize, blocks: usize) -> Self {
+        Bonds {
+            linear,
+            beta,
+            out: vec![Out::default(); interfaces],
+            prev_force: vec![Vector3::zeros(); blocks],
+            prev_torque: vec![Vector3::zeros(); blocks],
+            prev_position: vec![Vector3::zeros(); blocks],
+            prev_orientation: vec![UnitQuaternion::identity(); blocks],
+            started: false,
+        }
+    }
+}
+
+/// Interface frame and the terms of `δ = d0 + y D1 + z D2` (and of its rate),
+/// each projected on the frame `(n, t1, t2)`.
+struct Geometry {
+    frame: Matrix3<f64>,
+    d0: Vector3<f64>,
+    d1: Vector3<f64>,
+    d2: Vector3<f64>,
+    w0: Vector3<f64>,
+    w1: Vector3<f64>,
+    w2: Vector3<f64>,
+    /// Lever arms from each block centre to the interface centre, and the
+    /// rotated in-plane axes, for the torques.
+    arm_a: Vector3<f64>,
+    arm_b: Vector3<f64>,
+    ea: [Vector3<f64>; 2],
+    eb: [Vector3<f64>; 2],
+}
+
+impl Stage for Bonds {
+    fn name(&self) -> &'static str {
+        "bonds"
+    }
+
+    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
+        let b = &w.blocks;
+        let ifs = &w.interfaces;
+        let sp = &mut w.springs;
+        let stride = sp.stride;
+        let linear = self.linear;
+        let beta = self.beta;
+        let laws = &sp.law;
+        let locals = &sp.local;
+        self.out
+            .par_iter_mut()
+            .zip(sp.history.par_chunks_mut(stride))
+            .zip(sp.state.par_chunks_mut(stride))
+            .zip(sp.force.par_chunks_mut(stride))
+            .enumerate()
+            .with_min_len(CHUNK)
+            .for_each(|(i, (((out, hist), state), force))| {
+                *out = Out::default();
+                if !ifs.active[i] {
+                    return;
+                }
+                let (ia, ib) = (ifs.block_a[i] as usize, ifs.block_b[i] as usize);
+                let (ra, rb) = (&b.rotation[ia], &b.rotation[ib]);
+                let (xa, xb) = (b.position[ia], b.position[ib]);
+                let axa = ra * ifs.axes_a[i];
+                let axb = rb * ifs.axes_b[i];
+                let n = (axa.column(0) + axb.column(0)).normalize();
+                let t_sum = axa.column(1) + axb.column(1);
+                let t1 = (t_sum - n * n.dot(&t_sum)).normalize();
+                let t2 = n.cross(&t1);
+                let frame_t = Matrix3::from_rows(&[n.transpose(), t1.transpose(), t2.transpose()]);
+                let arm_a = ra * ifs.anchor_a[i];
+                let arm_b = rb * ifs.anchor_b[i];
+                let ea = [axa.column(1).into_owned(), axa.column(2).into_owned()];
+                let eb = [axb.column(1).into_owned(), axb.column(2).into_owned()];
+                let (oa, ob) = (b.angular_velocity[ia], b.angular_velocity[ib]);
+                let g = Geometry {
+                    frame: frame_t,
+                    d0: frame_t * ((xb + arm_b) - (xa + arm_a)),
+                    d1: frame_t * (eb[0] - ea[0]),
+                    d2: frame_t * (eb[1] - ea[1]),
+                    w0: frame_t
+                        * (b.velocity[ib] + ob.cross(&arm_b) - b.velocity[ia] - oa.cross(&arm_a)),
+                    w1: frame_t * (ob.cross(&eb[0]) - oa.cross(&ea[0])),
+                    w2: frame_t * (ob.cross(&eb[1]) - oa.cross(&ea[1])),
+                    arm_a,
+                    arm_b,
+                    ea,
+                    eb,
+                };
+                let count = ifs.spring_count[i] as usize;
+                let base = i * stride;
+                let (mut s0, mut s1, mut s2) =
+                    (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
+                let mut strain = 0.0;
+                let mut dash = 0.0;
+                let mut changed = false;
+                for k in 0..count {
+                    let st = &mut state[k];
+                    if st.is_removed() {
+                        continue;
+                    }
+                    let [y, z] = locals[base + k];
+                    let d = g.d0 + g.d1 * y + g.d2 * z;
+                    let law = &laws[base + k];
+                    let before = *st;
+                    let (f, e) = law.update([d.x, d.y, d.z], &mut hist[k], st, linear);
+                    let mut f = Vector3::new(f[0], f[1], f[2]);
+                    if beta > 0.0 && !st.is_removed() {
+                        let rate = g.w0 + g.w1 * y + g.w2 * z;
+                        let (kn, ks) = law.initial_stiffness();
+                        let fd = Vector3::new(kn * rate.x, ks * rate.y, ks * rate.z) * beta;
+                        dash += fd.dot(&rate);
+                        f += fd;
+                    }
+                    changed |= *st != before;
+                    force[k] = [f.x, f.y, f.z];
+                    strain += e;
+                    s0 += f;
+                    s1 += f * y;
+                    s2 += f * z;
+                }
+                // Back to world axes: rows of `frame` are (n, t1, t2).
+                let to_world = g.frame.transpose();
+                let (s0, s1, s2) = (to_world * s0, to_world * s1, to_world * s2);
+                out.force_a = s0;
+                out.torque_a = g.arm_a.cross(&s0) + g.ea[0].cross(&s1) + g.ea[1].cross(&s2);
+                out.torque_b = -(g.arm_b.cross(&s0) + g.eb[0].cross(&s1) + g.eb[1].cross(&s2));
+                out.strain = strain;
+                out.dashpot = dash;
+                out.changed = changed;
+            });
+
+        // Gather onto blocks; book the work of the bonds and of the foundations.
+        let out = &self.out;
+        let adj = &w.adjacency;
+        let b = &mut w.blocks;
+        let started = self.started;
+        let (absorbed, input) = b
+            .force
+            .par_iter_mut()
+            .zip(b.torque.par_iter_mut())
+            .zip(self.prev_force.par_iter_mut())
+            .zip(self.prev_torque.par_iter_mut())
+            .zip(self.prev_position.par_iter_mut())
+            .zip(self.prev_orientation.par_iter_mut())
+            .enumerate()
+            .with_min_len(256)
+            .map(|(blk, (((((force, torque), pf), pt), px), pq))| {
+                let (mut f, mut t) = (Vector3::zeros(), Vector3::zeros());
+                for &(i, is_a) in adj.of(blk) {
+                    let o = &out[i as usize];
+                    if is_a {
+                        f += o.force_a;
+                        t += o.torque_a;
+                    } else {
+                        f -= o.force_a;
+                        t += o.torque_b;
+                    }
+                }
+                *force += f;
+                *torque += t;
+                let x = b.position[blk];
+                let q = b.orientation[blk];
+                let mut work = 0.0;
+                if started {
+                    let dx = x - *px;
+                    let dtheta = (q * pq.inverse()).scaled_axis();
+                    work = 0.5 * ((f + *pf).dot(&dx) + (t + *pt).dot(&dtheta));
+                }
+                *pf = f;
+                *pt = t;
+                *px = x;
+                *pq = q;
+                // Work of bond forces on this block; on a foundation it is the
+                // ground's input with the opposite sign.
+                if b.kinematic[blk] {
+                    (-work, -work)
+                } else {
+                    (-work, 0.0)
+                }
+            })
+            .reduce(|| (0.0, 0.0), |a, c| (a.0 + c.0, a.1 + c.1));
+        self.started = true;
+        let (strain, dashpot) = self
+            .out
+            .iter()
+            .fold((0.0, 0.0), |(s, d), o| (s + o.strain, d + o.dashpot));
+        let dissipated = dashpot * w.dt;
+        w.energies.strain = strain;
+        w.energies.bond_work += absorbed - dissipated;
+        w.energies.damping += dissipated;
+        w.energies.input_work += input;
+        report_changes(w, &self.out);
+        Ok(())
+    }
+}
+
+/// Turns state changes into events and separations (serial; only interfaces
+/// flagged by the parallel pass are visited).
+fn report_changes(w: &mut World, out: &[Out]) {
+    let stride = w.springs.stride;
+    for (i, o) in out.iter().enumerate() {
+        if !o.changed {
+            continue;
+        }
+        for k in 0..w.interfaces.spring_count[i] as usize {
+            let s = i * stride + k;
+            let (now, was) = (w.springs.state[s], w.springs.reported[s]);
+            if now == was {
+                continue;
+            }
+            w.springs.reported[s] = now;
+            let cause = match now {
+                SpringState::Cracked => EventCause::Cracked,
+                SpringState::Yielded => EventCause::Yielded,
+                SpringState::Crushed => EventCause::Crushed,
+                SpringState::Fractured => EventCause::Fractured,
+                SpringState::Elastic => continue,
+            };
+            w.events.push(Event {
+                time: w.time,
+                cause,
+                interface: i as u32,
+                spring: w.interfaces.first_spring[i] + k as u32,
+            });
+            if now.is_removed() {
+                remove_spring(w, i);
+            }
+        }
+    }
+}
+
+/// Books a removed spring; separates the interface when it was the last.
+pub fn remove_spring(w: &mut World, i: usize) {
+    w.counters.broken_springs += 1;
+    w.topology_changed = true;
+    let alive = &mut w.interfaces.alive[i];
+    *alive = alive.saturating_sub(1);
+    if *alive == 0 && w.interfaces.active[i] {
+        separate(w, i, EventCause::Separated);
+    }
+}
+
+/// Deletes interface `i`: from now on its blocks meet only through contact.
+pub fn separate(w: &mut World, i: usize, cause: EventCause) {
+    w.interfaces.active[i] = false;
+    w.counters.separations += 1;
+    w.topology_changed = true;
+    w.separated.push(i as u32);
+    w.events.push(Event {
+        time: w.time,
+        cause,
+        interface: i as u32,
+        spring: u32::MAX,
+    });
+}
+
+/// Removes every remaining spring of interface `i` at once (blast `cut`/`remove`).
+pub fn cut(w: &mut World, i: usize) {
+    if !w.interfaces.active[i] {
+        return;
+    }
+    let stride = w.springs.stride;
+    for k in 0..w.interfaces.spring_count[i] as usize {
+        let s = i * stride + k;
+        if !w.springs.state[s].is_removed() {
+            w.springs.state[s] = SpringState::Fractured;
+            w.springs.reported[s] = SpringState::Fractured;
+            w.springs.force[s] = [0.0; 3];
+            w.counters.broken_springs += 1;
+        }
+    }
+    w.interfaces.alive[i] = 0;
+    separate(w, i, EventCause::Removed);
+}
+
+/// True when the law of a slot is a real spring (not padding).
+pub fn is_spring(law: &SpringLaw) -> bool {
+    !matches!(law, SpringLaw::Unused)
+}

@@ -1,0 +1,96 @@
+//! Scheduled blasts and removals (DESIGN §3.6), and removals asked for live.
+//! Each event fires once, at the first step at or after its time.
+
+use nalgebra::Vector3;
+
+use super::bonds::cut;
+use crate::pipeline::stage::{Stage, StageError};
+use crate::pipeline::world::{Phase, World};
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Action {
+    Remove,
+    Cut,
+    Impulse(Vector3<f64>),
+}
+
+/// An event with its selection already resolved to blocks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scheduled {
+    pub time: f64,
+    pub blocks: Vec<usize>,
+    pub action: Action,
+}
+
+pub struct Events {
+    /// Pending events, sorted by time.
+    pending: Vec<Scheduled>,
+}
+
+impl Events {
+    pub fn new(mut pending: Vec<Scheduled>) -> Self {
+        pending.sort_by(|a, b| a.time.total_cmp(&b.time));
+        Events { pending }
+    }
+
+    /// Adds an event (e.g. from the live viewer); it fires at the next step if
+    /// its time has passed.
+    pub fn push(&mut self, event: Scheduled) {
+        let at = self.pending.partition_point(|e| e.time <= event.time);
+        self.pending.insert(at, event);
+    }
+}
+
+impl Stage for Events {
+    fn name(&self) -> &'static str {
+        "events"
+    }
+
+    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
+        if w.phase == Phase::Settling {
+            return Ok(());
+        }
+        while self
+            .pending
+            .first()
+            .is_some_and(|e| e.time <= w.time + 1e-12)
+        {
+            let e = self.pending.remove(0);
+            apply(w, &e);
+        }
+        Ok(())
+    }
+}
+
+/// Carries out one event on the world.
+pub fn apply(w: &mut World, e: &Scheduled) {
+    match &e.action {
+        Action::Remove => {
+            for &blk in &e.blocks {
+                for k in 0..w.adjacency.of(blk).len() {
+                    let (i, _) = w.adjacency.of(blk)[k];
+                    cut(w, i as usize);
+                }
+                w.removed[blk] = true;
+                w.blocks.velocity[blk].fill(0.0);
+                w.blocks.angular_momentum[blk].fill(0.0);
+                w.blocks.angular_velocity[blk].fill(0.0);
+            }
+        }
+        Action::Cut => {
+            for &blk in &e.blocks {
+                for k in 0..w.adjacency.of(blk).len() {
+                    let (i, _) = w.adjacency.of(blk)[k];
+                    cut(w, i as usize);
+                }
+            }
+        }
+        Action::Impulse(v) => {
+            for &blk in &e.blocks {
+                if !w.blocks.kinematic[blk] && !w.removed[blk] {
+                    w.blocks.velocity[blk] += v;
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,46 @@
+//! Constant point loads on selected blocks, ramped in while settling; their work
+//! is booked as input.
+
+use nalgebra::Vector3;
+
+use crate::pipeline::stage::{Stage, StageError};
+use crate::pipeline::world::World;
+
+pub struct PointLoads {
+    /// `(block, force per block at full scale)`.
+    pub loads: Vec<(usize, Vector3<f64>)>,
+    last: Vec<Option<(Vector3<f64>, Vector3<f64>)>>,
+}
+
+impl PointLoads {
+    pub fn new(loads: Vec<(usize, Vector3<f64>)>) -> Self {
+        let n = loads.len();
+        PointLoads {
+            loads,
+            last: vec![None; n],
+        }
+    }
+}
+
+impl Stage for PointLoads {
+    fn name(&self) -> &'static str {
+        "loads"
+    }
+
+    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
+        for (k, &(i, f)) in self.loads.iter().enumerate() {
+            if w.removed[i] {
+                continue;
+            }
+            let f = f * w.load_scale;
+            let x = w.blocks.position[i];
+            if let Some((f_prev, x_prev)) = self.last[k] {
+                // Trapezoidal work of the load over the last drift.
+                w.energies.input_work += 0.5 * (f + f_prev).dot(&(x - x_prev));
+            }
+            self.last[k] = Some((f, x));
+            w.blocks.force[i] += f;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,112 @@
+//! The state a step works on: the model's sets plus time, loads and energies.
+
+use nalgebra::Vector3;
+
+use crate::model::{Adjacency, BlockSet, InterfaceSet, Model, SpringSet};
+use crate::record::{Counters, Energies, Event, MemberRecord};
+
+/// Before t = 0 the static loads ramp in under heavy damping (DESIGN §3.4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Settling,
+    Main,
+}
+
+/// Motion of the ground (and the foundations that follow it) at this instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GroundState {
+    pub displacement: Vector3<f64>,
+    pub velocity: Vector3<f64>,
+    pub acceleration: Vector3<f64>,
+}
+
+/// Everything the stages read and write.
+#[derive(Debug)]
+pub struct World {
+    pub blocks: BlockSet,
+    pub interfaces: InterfaceSet,
+    pub springs: SpringSet,
+    pub adjacency: Adjacency,
+    pub members: Vec<MemberRecord>,
+    /// Simulation time [s], negative while settling.
+    pub time: f64,
+    pub dt: f64,
+    pub step: u64,
+    pub phase: Phase,
+    /// Gravitational acceleration at full scale [m/s²].
+    pub gravity: Vector3<f64>,
+    /// Ramp factor (0..1) on gravity and point loads while settling.
+    pub load_scale: f64,
+    /// Extra mass-proportional damping while settling [1/s].
+    pub settling_damping: f64,
+    pub ground: GroundState,
+    pub energies: Energies,
+    pub counters: Counters,
+    /// Events since the last output, in time order.
+    pub events: Vec<Event>,
+    /// Interfaces that separated this step (for the contact pair filter).
+    pub separated: Vec<u32>,
+    /// Springs were removed since the last time-step estimate.
+    pub topology_changed: bool,
+    /// Blocks destroyed by a blast: not integrated, no interfaces, not drawn.
+    pub removed: Vec<bool>,
+}
+
+impl World {
+    pub fn new(model: Model) -> Self {
+        let n = model.blocks.len();
+        World {
+            blocks: model.blocks,
+            interfaces: model.interfaces,
+            springs: model.springs,
+            adjacency: model.adjacency,
+            members: model.members,
+            time: 0.0,
+            dt: 0.0,
+            step: 0,
+            phase: Phase::Main,
+            gravity: Vector3::zeros(),
+            load_scale: 1.0,
+            settling_damping: 0.0,
+            ground: GroundState::default(),
+            energies: Energies::default(),
+            counters: Counters::default(),
+            events: Vec::new(),
+            separated: Vec::new(),
+            topology_changed: false,
+            removed: vec![false; n],
+        }
+    }
+
+    /// Label of block `i` for messages: index, member and kind.
+    pub fn describe_block(&self, i: usize) -> String {
+        let info = &self.blocks.info[i];
+        let label = self
+            .members
+            .get(info.member as usize)
+            .map_or("?", |m| m.label.as_str());
+        format!("block {i} ({label})")
+    }
+
+    /// Kinetic energy of the dynamic blocks [J].
+    pub fn kinetic_energy(&self) -> f64 {
+        let b = &self.blocks;
+        (0..b.len())
+            .filter(|&i| !b.kinematic[i] && !self.removed[i])
+            .map(|i| {
+                0.5 * b.mass[i] * b.velocity[i].norm_squared()
+                    + 0.5 * b.angular_velocity[i].dot(&b.angular_momentum[i])
+            })
+            .sum()
+    }
+
+    /// Gravitational potential `Σ m g·(−z)` of the dynamic blocks [J] (absolute;
+    /// the recorded value is relative to t = 0).
+    pub fn potential_energy(&self) -> f64 {
+        let b = &self.blocks;
+        (0..b.len())
+            .filter(|&i| !b.kinematic[i] && !self.removed[i])
+            .map(|i| -b.mass[i] * self.gravity.dot(&b.position[i]))
+            .sum()
+    }
+}
