@@ -9,6 +9,8 @@ if ! { [ -f /usr/include/hdf5/serial/hdf5.h ] || [ -f /usr/include/hdf5.h ]; }; 
     need+=(libhdf5-dev pkg-config)
 fi
 command -v h5dump >/dev/null 2>&1 || need+=(hdf5-tools)
+# The recording tests read recordings back with h5py, as users do.
+/usr/bin/python3 -c 'import h5py' >/dev/null 2>&1 || need+=(python3-h5py)
 # Off-screen rendering without a GPU: Mesa's software rasterisers (llvmpipe, lavapipe).
 if ! ldconfig -p 2>/dev/null | grep -q libvulkan.so.1; then
     need+=(libvulkan1 mesa-vulkan-drivers)

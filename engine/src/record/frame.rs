@@ -45,10 +45,18 @@ pub enum SpringKind {
 }
 
 impl SpringKind {
+    pub const ALL: [SpringKind; 3] = [Self::ConcreteShell, Self::ConcreteCore, Self::Steel];
+
     pub fn from_u8(v: u8) -> Option<Self> {
-        [Self::ConcreteShell, Self::ConcreteCore, Self::Steel]
-            .get(v as usize)
-            .copied()
+        Self::ALL.get(v as usize).copied()
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SpringKind::ConcreteShell => "concrete shell",
+            SpringKind::ConcreteCore => "concrete core",
+            SpringKind::Steel => "steel",
+        }
     }
 }
 
@@ -65,16 +73,16 @@ pub enum SpringState {
 }
 
 impl SpringState {
+    pub const ALL: [SpringState; 5] = [
+        Self::Elastic,
+        Self::Cracked,
+        Self::Yielded,
+        Self::Crushed,
+        Self::Fractured,
+    ];
+
     pub fn from_u8(v: u8) -> Option<Self> {
-        [
-            Self::Elastic,
-            Self::Cracked,
-            Self::Yielded,
-            Self::Crushed,
-            Self::Fractured,
-        ]
-        .get(v as usize)
-        .copied()
+        Self::ALL.get(v as usize).copied()
     }
 
     /// Crushed and fractured springs are removed from the model for good.
@@ -107,16 +115,16 @@ pub enum BlockState {
 }
 
 impl BlockState {
+    pub const ALL: [BlockState; 5] = [
+        Self::Intact,
+        Self::Cracked,
+        Self::Yielded,
+        Self::Broken,
+        Self::FreeDebris,
+    ];
+
     pub fn from_u8(v: u8) -> Option<Self> {
-        [
-            Self::Intact,
-            Self::Cracked,
-            Self::Yielded,
-            Self::Broken,
-            Self::FreeDebris,
-        ]
-        .get(v as usize)
-        .copied()
+        Self::ALL.get(v as usize).copied()
     }
 
     pub fn name(self) -> &'static str {
@@ -307,17 +315,17 @@ pub enum EventCause {
 }
 
 impl EventCause {
+    pub const ALL: [EventCause; 6] = [
+        Self::Cracked,
+        Self::Yielded,
+        Self::Crushed,
+        Self::Fractured,
+        Self::Separated,
+        Self::Removed,
+    ];
+
     pub fn from_u8(v: u8) -> Option<Self> {
-        [
-            Self::Cracked,
-            Self::Yielded,
-            Self::Crushed,
-            Self::Fractured,
-            Self::Separated,
-            Self::Removed,
-        ]
-        .get(v as usize)
-        .copied()
+        Self::ALL.get(v as usize).copied()
     }
 
     pub fn name(self) -> &'static str {

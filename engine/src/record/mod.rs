@@ -2,7 +2,15 @@
 //! model description, and the summary. The HDF5 recorder and reader live here too.
 
 pub mod frame;
+pub mod layout;
+pub mod reader;
 pub mod sink;
+pub mod writer;
+
+#[cfg(test)]
+mod tests;
 
 pub use frame::*;
+pub use reader::{Recording, RecordingError};
 pub use sink::{ChannelSink, FrameSink, LiveMessage, SinkError};
+pub use writer::Recorder;
