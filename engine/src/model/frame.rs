@@ -77,12 +77,12 @@ pub fn generate(scene: &Scene) -> Model {
     let plan_x = if has_x {
         xs[xs.len() - 1]
     } else {
-        col_plan(1).0
+        f.tributary_width.unwrap_or(col_plan(1).0)
     };
     let plan_y = if has_y {
         ys[ys.len() - 1]
     } else {
-        col_plan(1).1
+        f.tributary_width.unwrap_or(col_plan(1).1)
     };
     for k in 1..=ns {
         let z_top = zs[k];

@@ -109,6 +109,7 @@ pub struct RawFrame {
     pub slab_thickness_mm: f64,
     #[serde(default)]
     pub floor_extra_mass_kg_m2: f64,
+    pub tributary_width_m: Option<f64>,
     #[serde(default = "default_foundation_depth")]
     pub foundation_depth_m: f64,
     #[serde(default)]

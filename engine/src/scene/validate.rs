@@ -109,6 +109,8 @@ pub struct FrameSpec {
     pub slab_thickness: f64,
     /// Superimposed floor mass [kg/m²].
     pub floor_extra_mass: f64,
+    /// Width of floor carried by a planar frame (bays in one direction only) [m].
+    pub tributary_width: Option<f64>,
     pub foundation_depth: f64,
     /// Where the frame is described, for errors found on the generated model.
     pub origin: Origin,
@@ -955,6 +957,19 @@ fn frame(c: &Checker, f: &RawFrame, sections: &[Section], names: &[String]) -> R
         }
     }
     let slab_thickness = c.non_negative(f.slab_thickness_mm, &p("slab_thickness_mm"))? * 1e-3;
+    let floor_extra_mass =
+        c.non_negative(f.floor_extra_mass_kg_m2, &p("floor_extra_mass_kg_m2"))?;
+    let tributary_width = match f.tributary_width_m {
+        Some(v) => Some(c.positive(v, &p("tributary_width_m"))?),
+        None => None,
+    };
+    let planar = bays_x.is_empty() != bays_y.is_empty();
+    if planar && (slab_thickness > 0.0 || floor_extra_mass > 0.0) && tributary_width.is_none() {
+        return Err(c.err(
+            &p("tributary_width_m"),
+            "a planar frame with a slab or floor mass needs `tributary_width_m`, the width of floor it carries",
+        ));
+    }
     Ok(FrameSpec {
         division,
         bays_x,
@@ -966,7 +981,8 @@ fn frame(c: &Checker, f: &RawFrame, sections: &[Section], names: &[String]) -> R
         beam_x_section,
         beam_y_section,
         slab_thickness,
-        floor_extra_mass: c.non_negative(f.floor_extra_mass_kg_m2, &p("floor_extra_mass_kg_m2"))?,
+        floor_extra_mass,
+        tributary_width,
         foundation_depth: c.positive(f.foundation_depth_m, &p("foundation_depth_m"))?,
         origin: c.origin(&p("blocks_per_column")),
     })

@@ -1,0 +1,160 @@
+//! `rubble run SCENE [-o FILE]`: simulate a scene to an HDF5 recording.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use engine::pipeline::Simulation;
+use engine::record::{FrameSink, Recorder, RunStatus, RunSummary};
+
+#[derive(clap::Args, Debug)]
+pub struct RunArgs {
+    /// Scene file (TOML), e.g. models/frame-3storey-bcj.toml.
+    pub scene: PathBuf,
+    /// Recording to write (HDF5); default: out/<scene name>.h5.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// Default recording path for a scene file.
+pub fn default_output(scene: &Path) -> PathBuf {
+    let stem = scene
+        .file_stem()
+        .map_or("run".into(), |s| s.to_string_lossy().into_owned());
+    PathBuf::from("out").join(format!("{stem}.h5"))
+}
+
+pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
+    let scene = engine::scene::load(&args.scene)?;
+    let model = engine::model::Model::from_scene(&scene);
+    let mut sim = Simulation::new(&scene, model)?;
+    let output = args
+        .output
+        .clone()
+        .unwrap_or_else(|| default_output(&args.scene));
+    if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    let recorder = Recorder::create(&output, sim.header())?;
+    let mut sinks: Vec<Box<dyn FrameSink>> = vec![Box::new(recorder)];
+
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        // A second Ctrl-C while the first is handled falls through to the default.
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    }
+    print_header(&scene.name, &sim);
+    let bar = progress_bar(args.quiet);
+    let summary = sim.run(&mut sinks, &stop, &mut |p| {
+        let span = p.end_time - p.start_time;
+        bar.set_position((((p.time - p.start_time) / span).clamp(0.0, 1.0) * 1000.0) as u64);
+        let rate = p.steps as f64 / p.wall_seconds.max(1e-9);
+        bar.set_message(format!(
+            "t = {:7.3} s  {:>9.0} steps/s  {} springs broken",
+            p.time, rate, p.broken_springs
+        ));
+    });
+    bar.finish_and_clear();
+    for s in sinks {
+        s.finish(&summary)?;
+    }
+    print_summary(&sim, &summary, &output);
+    Ok(match summary.status {
+        RunStatus::Completed => ExitCode::SUCCESS,
+        RunStatus::Interrupted { .. } => ExitCode::from(130),
+        RunStatus::NonFinite { .. } => ExitCode::from(2),
+    })
+}
+
+fn progress_bar(quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(1000);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {percent:>3}%  eta {eta:>4}  {msg}")
+            .expect("static template")
+            .progress_chars("=> "),
+    );
+    bar
+}
+
+fn print_header(name: &str, sim: &Simulation) {
+    let w = &sim.world;
+    let kinds: Vec<String> = engine::record::MemberKind::ALL
+        .iter()
+        .filter_map(|&k| {
+            let n = w.blocks.info.iter().filter(|i| i.kind == k).count();
+            (n > 0).then(|| format!("{n} {}", k.name()))
+        })
+        .collect();
+    let springs: u32 = w.interfaces.spring_count.iter().sum();
+    println!("scene      {name}");
+    println!("blocks     {} ({})", w.blocks.len(), kinds.join(", "));
+    println!("interfaces {}   springs {springs}", w.interfaces.len());
+    let est = sim.estimate();
+    println!(
+        "time step  {:.3e} s (critical {:.3e} s{})",
+        sim.time_step(),
+        est.critical,
+        est.limiting_block
+            .map(|b| format!(", set by {}", w.describe_block(b)))
+            .unwrap_or_default()
+    );
+    println!("stages     {}", sim.stage_names().join(" -> "));
+}
+
+/// The end-of-run report: status, figures, the energy balance, stage shares.
+pub fn print_summary(sim: &Simulation, s: &RunSummary, output: &Path) {
+    println!("status     {}", s.status.label());
+    println!(
+        "simulated  {:.3} s in {} steps, wall {:.2} s ({:.0} steps/s)",
+        s.end_time,
+        s.steps,
+        s.wall_seconds,
+        s.steps as f64 / s.wall_seconds.max(1e-9)
+    );
+    let springs: u32 = sim.world.interfaces.spring_count.iter().sum();
+    let updates = springs as f64 * s.steps as f64 / s.wall_seconds.max(1e-9);
+    println!("bonds      {:.1} M spring updates/s", updates / 1e6);
+    println!(
+        "damage     {} springs broken, {} interfaces separated",
+        s.broken_springs, s.separations
+    );
+    let e = &sim.world.energies;
+    println!(
+        "energy     kinetic {:.3e} J, strain {:.3e} J, damage {:.3e} J, damping {:.3e} J, input {:.3e} J",
+        e.kinetic,
+        e.strain,
+        e.damage(),
+        e.damping,
+        e.input_work
+    );
+    println!(
+        "balance    error {:.3} % of the energy scale",
+        s.energy_error * 100.0
+    );
+    for (name, value) in &s.metrics {
+        println!("metric     {name} = {value:.4}");
+    }
+    let total: f64 = s.stages.iter().map(|t| t.seconds).sum::<f64>().max(1e-12);
+    println!("stage timings:");
+    for t in &s.stages {
+        println!(
+            "  {:<14} {:>9.3} s  {:>5.1} %  {:>9} calls",
+            t.name,
+            t.seconds,
+            100.0 * t.seconds / total,
+            t.calls
+        );
+    }
+    println!("recording  {}", output.display());
+}
