@@ -31,3 +31,6 @@ pub fn load(path: &Path) -> Result<Scene, SceneError> {
 pub fn parse(text: &str, file: &str) -> Result<Scene, SceneError> {
     validate::validate(text, file)
 }
+
+#[cfg(test)]
+mod tests;
