@@ -5,6 +5,7 @@
 //! scene file -> `scene::Scene` -> [`model::Model`] -> `pipeline::Simulation`
 //! -> [`record::Frame`] -> a [`record::FrameSink`] (HDF5 recorder or a live channel).
 
+pub mod bench;
 pub mod bond;
 pub mod dynamics;
 pub mod model;

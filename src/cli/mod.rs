@@ -4,6 +4,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+pub mod bench;
 pub mod run;
 
 #[derive(Parser, Debug)]
@@ -21,10 +22,13 @@ pub struct Cli {
 pub enum Command {
     /// Simulate a scene to an HDF5 recording.
     Run(run::RunArgs),
+    /// Measure engine throughput (spring updates per second).
+    Bench(bench::BenchArgs),
 }
 
 pub fn dispatch(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Run(args) => run::run(args),
+        Command::Bench(args) => bench::run(args),
     }
 }

@@ -28,13 +28,20 @@ pub struct ConcreteLaw {
     pub n: f64,
 }
 
-/// Path-dependent state of a concrete spring.
+/// Path-dependent state of a concrete spring. Besides `d_cmax` it caches the
+/// unloading line through it (stiffness and zero-force point), which changes
+/// only while loading on the envelope, so the common unloaded/reloaded step
+/// costs no division and no power.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ConcreteHistory {
     /// Largest compression deformation reached, `d_cmax` (positive) [m].
     pub d_cmax: f64,
     /// Compressive force on the envelope at `d_cmax` [N] (positive).
     pub p_cmax: f64,
+    /// Unloading stiffness `K_ced` at `d_cmax` (eq 5) [N/m]; 0 before any compression.
+    pub k_unload: f64,
+    /// Compression deformation where the unloading line reaches zero force [m].
+    pub closing: f64,
 }
 
 /// Residual compression force of the descending branch at `d_cu`, as a
@@ -97,11 +104,7 @@ impl ConcreteLaw {
     /// Compression deformation at which the unloading line from `d_cmax` reaches
     /// zero force: the crack stays open below it.
     pub fn closing_deformation(&self, h: &ConcreteHistory) -> f64 {
-        if h.d_cmax <= 0.0 {
-            0.0
-        } else {
-            h.d_cmax - h.p_cmax / self.unloading_stiffness(h.d_cmax)
-        }
+        h.closing
     }
 
     /// Force for normal deformation `d` (positive = tension), updating the history
@@ -110,22 +113,26 @@ impl ConcreteLaw {
     #[inline]
     pub fn force(&self, d: f64, h: &mut ConcreteHistory, state: &mut SpringState) -> (f64, f64) {
         let c = -d;
-        let c0 = self.closing_deformation(h);
+        let c0 = h.closing;
         if c > c0 {
             if c >= h.d_cmax {
-                // Loading on the envelope.
+                // Loading on the envelope: move the unloading line with it.
                 if c > self.d_cu {
                     *state = SpringState::Crushed;
                     return (0.0, 0.0);
                 }
-                h.d_cmax = c;
-                h.p_cmax = self.envelope(c);
+                let p = self.envelope(c);
                 let k = self.unloading_stiffness(c);
-                return (-h.p_cmax, 0.5 * h.p_cmax * h.p_cmax / k);
+                *h = ConcreteHistory {
+                    d_cmax: c,
+                    p_cmax: p,
+                    k_unload: k,
+                    closing: c - p / k,
+                };
+                return (-p, 0.5 * p * (c - h.closing));
             }
-            let k = self.unloading_stiffness(h.d_cmax);
-            let p = k * (c - c0);
-            return (-p, 0.5 * p * p / k);
+            let p = h.k_unload * (c - c0);
+            return (-p, 0.5 * p * (c - c0));
         }
         // Tension side of the closing point.
         if *state == SpringState::Cracked {

@@ -40,7 +40,8 @@ impl ShearLaw {
             f = [f[0] * scale, f[1] * scale];
             h.slip = [s[0] - f[0] / self.k, s[1] - f[1] / self.k];
         }
-        let e = 0.5 * (f[0] * f[0] + f[1] * f[1]) / self.k;
+        // Stored energy ½ F·(s − slip), free of divisions.
+        let e = 0.5 * (f[0] * (s[0] - h.slip[0]) + f[1] * (s[1] - h.slip[1]));
         (f, e)
     }
 }

@@ -55,7 +55,7 @@ impl SteelLaw {
             f = self.k0 * (d - hist.d_p);
             *state = SpringState::Yielded;
         }
-        (f, 0.5 * f * f / self.k0)
+        (f, 0.5 * f * (d - hist.d_p))
     }
 }
 

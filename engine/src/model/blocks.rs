@@ -91,7 +91,9 @@ impl BlockSet {
 
     /// Recomputes angular velocity from angular momentum for block `i`.
     pub fn refresh_angular_velocity(&mut self, i: usize) {
-        self.angular_velocity[i] = self.inv_inertia_world(i) * self.angular_momentum[i];
+        let r = &self.rotation[i];
+        let body = r.tr_mul(&self.angular_momentum[i]);
+        self.angular_velocity[i] = r * body.component_mul(&self.inv_inertia[i]);
     }
 
     /// Applies an impulse `j` at world point `p` (velocity-level change).
