@@ -1,5 +1,8 @@
 //! Command-line interface: one module per subcommand.
 
+mod inspect;
+
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -12,8 +15,16 @@ pub struct Cli {
 }
 
 #[derive(Subcommand, Debug)]
-pub enum Command {}
+pub enum Command {
+    /// Print what a recording holds: model, frames, events and the run's summary.
+    Inspect {
+        /// The recording (.h5) to inspect.
+        file: PathBuf,
+    },
+}
 
 pub fn dispatch(cli: Cli) -> anyhow::Result<ExitCode> {
-    match cli.command {}
+    match cli.command {
+        Command::Inspect { file } => inspect::run(&file),
+    }
 }
