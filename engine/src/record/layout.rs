@@ -109,6 +109,19 @@ const DEFLATE_LEVEL: u8 = 4;
 /// they are read whole (plots, event lists), so larger chunks read faster.
 const SMALL_ROWS_PER_CHUNK: usize = 256;
 
+/// How a growing dataset is chunked.
+#[derive(Clone, Copy)]
+enum Chunks {
+    /// One row per chunk, shuffled and deflated: the large per-frame arrays, so a
+    /// frame is read by decompressing one chunk of each and nothing else.
+    Compressed,
+    /// `n` rows per chunk, unfiltered: small rows committed a few at a time. An
+    /// unfiltered chunk stays where it is while commit after commit fills it; a
+    /// compressed one would be rewritten elsewhere each time, its old copy wasted.
+    Plain(usize),
+}
+const SMALL: Chunks = Chunks::Plain(SMALL_ROWS_PER_CHUNK);
+
 /// Handles of the datasets that grow during a run, opened once.
 pub struct GrowingDatasets {
     pub time: Dataset,
@@ -209,44 +222,44 @@ pub fn create_layout(file: &File, header: &RecordingHeader) -> hdf5::Result<Grow
     let events = file.create_group("events")?;
     let summary = file.create_group("summary")?;
 
-    let time = growing::<f64>(&frames, "time", &[], SMALL_ROWS_PER_CHUNK)?;
+    let time = growing::<f64>(&frames, "time", &[], SMALL)?;
     write_units(&time, "s")?;
-    let positions = growing::<f64>(&frames, "positions", &[n, 3], 1)?;
+    let positions = growing::<f64>(&frames, "positions", &[n, 3], Chunks::Compressed)?;
     write_units(&positions, "m")?;
-    let orientations = growing::<f64>(&frames, "orientations", &[n, 4], 1)?;
+    let orientations = growing::<f64>(&frames, "orientations", &[n, 4], Chunks::Compressed)?;
     write_units(&orientations, "1 (unit quaternion x, y, z, w)")?;
-    let velocities = growing::<f64>(&frames, "velocities", &[n, 3], 1)?;
+    let velocities = growing::<f64>(&frames, "velocities", &[n, 3], Chunks::Compressed)?;
     write_units(&velocities, "m/s")?;
-    let block_damage = growing::<f32>(&frames, "block_damage", &[n], 1)?;
+    let block_damage = growing::<f32>(&frames, "block_damage", &[n], Chunks::Compressed)?;
     write_units(&block_damage, "1")?;
-    let block_state = growing::<u8>(&frames, "block_state", &[n], 1)?;
+    let block_state = growing::<u8>(&frames, "block_state", &[n], Chunks::Compressed)?;
     write_names_attr(
         &block_state,
         ATTR_NAMES,
         &BlockState::ALL.map(BlockState::name),
     )?;
-    let spring_states = growing::<u8>(&frames, "spring_states", &[s], 1)?;
+    let spring_states = growing::<u8>(&frames, "spring_states", &[s], Chunks::Compressed)?;
     write_names_attr(
         &spring_states,
         ATTR_NAMES,
         &SpringState::ALL.map(SpringState::name),
     )?;
-    let energies = growing::<f64>(&frames, "energies", &[8], SMALL_ROWS_PER_CHUNK)?;
+    let energies = growing::<f64>(&frames, "energies", &[8], SMALL)?;
     write_names_attr(&energies, ATTR_COLUMNS, &Energies::NAMES)?;
     write_units(&energies, "J")?;
-    let counters = growing::<u32>(&frames, "counters", &[3], SMALL_ROWS_PER_CHUNK)?;
+    let counters = growing::<u32>(&frames, "counters", &[3], SMALL)?;
     write_names_attr(&counters, ATTR_COLUMNS, &COUNTER_NAMES)?;
 
-    let event_time = growing::<f64>(&events, "time", &[], SMALL_ROWS_PER_CHUNK)?;
+    let event_time = growing::<f64>(&events, "time", &[], SMALL)?;
     write_units(&event_time, "s")?;
-    let event_cause = growing::<u8>(&events, "cause", &[], SMALL_ROWS_PER_CHUNK)?;
+    let event_cause = growing::<u8>(&events, "cause", &[], SMALL)?;
     write_names_attr(
         &event_cause,
         ATTR_NAMES,
         &EventCause::ALL.map(EventCause::name),
     )?;
-    let event_interface = growing::<u32>(&events, "interface", &[], SMALL_ROWS_PER_CHUNK)?;
-    let event_spring = growing::<u32>(&events, "spring", &[], SMALL_ROWS_PER_CHUNK)?;
+    let event_interface = growing::<u32>(&events, "interface", &[], SMALL)?;
+    let event_spring = growing::<u32>(&events, "spring", &[], SMALL)?;
 
     let summary = create_summary(&summary)?;
     Ok(GrowingDatasets {
@@ -270,7 +283,7 @@ pub fn create_layout(file: &File, header: &RecordingHeader) -> hdf5::Result<Grow
 fn create_summary(summary: &Group) -> hdf5::Result<SummaryDatasets> {
     let stages = summary.create_group("stages")?;
     let metrics = summary.create_group("metrics")?;
-    let one = |name: &str| growing::<f64>(summary, name, &[], 1);
+    let one = |name: &str| growing::<f64>(summary, name, &[], Chunks::Plain(1));
     let wall_seconds = one("wall_seconds")?;
     write_units(&wall_seconds, "s")?;
     let time_step = one("time_step")?;
@@ -281,35 +294,35 @@ fn create_summary(summary: &Group) -> hdf5::Result<SummaryDatasets> {
     write_units(&interrupted_at, "s")?;
     let energy_error = one("energy_error")?;
     write_units(&energy_error, "1")?;
-    let stage_seconds = growing::<f64>(&stages, "seconds", &[], 16)?;
+    let stage_seconds = growing::<f64>(&stages, "seconds", &[], Chunks::Plain(16))?;
     write_units(&stage_seconds, "s")?;
     Ok(SummaryDatasets {
-        status: growing::<NameString>(summary, "status", &[], 1)?,
-        message: growing::<MessageString>(summary, "status_message", &[], 1)?,
+        status: growing::<NameString>(summary, "status", &[], Chunks::Plain(1))?,
+        message: growing::<MessageString>(summary, "status_message", &[], Chunks::Compressed)?,
         interrupted_at,
-        steps: growing::<u64>(summary, "steps", &[], 1)?,
+        steps: growing::<u64>(summary, "steps", &[], Chunks::Plain(1))?,
         wall_seconds,
         time_step,
         end_time,
-        broken_springs: growing::<u32>(summary, "broken_springs", &[], 1)?,
-        separations: growing::<u32>(summary, "separations", &[], 1)?,
+        broken_springs: growing::<u32>(summary, "broken_springs", &[], Chunks::Plain(1))?,
+        separations: growing::<u32>(summary, "separations", &[], Chunks::Plain(1))?,
         energy_error,
-        stage_name: growing::<NameString>(&stages, "name", &[], 16)?,
+        stage_name: growing::<NameString>(&stages, "name", &[], Chunks::Plain(16))?,
         stage_seconds,
-        stage_calls: growing::<u64>(&stages, "calls", &[], 16)?,
-        metric_name: growing::<NameString>(&metrics, "name", &[], 16)?,
-        metric_value: growing::<f64>(&metrics, "value", &[], 16)?,
+        stage_calls: growing::<u64>(&stages, "calls", &[], Chunks::Plain(16))?,
+        metric_name: growing::<NameString>(&metrics, "name", &[], Chunks::Plain(16))?,
+        metric_value: growing::<f64>(&metrics, "value", &[], Chunks::Plain(16))?,
     })
 }
 
-/// An empty dataset extendable along its first axis, rows of shape `row`,
-/// `rows_per_chunk` rows per chunk, shuffled and deflated. A zero-sized row axis
-/// is made extendable too, since a chunk cannot exceed a fixed maximum of 0.
+/// An empty dataset extendable along its first axis, rows of shape `row`. A
+/// zero-sized row axis is made extendable too, since a chunk cannot exceed a
+/// fixed maximum of 0.
 fn growing<T: H5Type>(
     group: &Group,
     name: &str,
     row: &[usize],
-    rows_per_chunk: usize,
+    chunks: Chunks,
 ) -> hdf5::Result<Dataset> {
     let mut extents = vec![Extent::resizable(0)];
     extents.extend(row.iter().map(|&d| {
@@ -319,13 +332,18 @@ fn growing<T: H5Type>(
             Extent::fixed(d)
         }
     }));
+    let rows_per_chunk = match chunks {
+        Chunks::Compressed => 1,
+        Chunks::Plain(n) => n,
+    };
     let mut chunk = vec![rows_per_chunk];
     chunk.extend(row.iter().map(|&d| d.max(1)));
-    group
-        .new_dataset::<T>()
-        .chunk(chunk)
-        .shuffle()
-        .deflate(DEFLATE_LEVEL)
+    let builder = group.new_dataset::<T>().chunk(chunk);
+    let builder = match chunks {
+        Chunks::Compressed => builder.shuffle().deflate(DEFLATE_LEVEL),
+        Chunks::Plain(_) => builder,
+    };
+    builder
         .shape(Extents::Simple(SimpleExtents::from_vec(extents)))
         .create(name)
 }

@@ -187,6 +187,34 @@ fn round_trip_keeps_every_field() {
 }
 
 #[test]
+fn frame_datasets_hold_one_compressed_frame_per_chunk() {
+    let dir = tempfile::tempdir().unwrap();
+    let header = sample_header(6, 4);
+    let path = finished_recording(dir.path(), &header, 3);
+    let file = hdf5::File::open(&path).unwrap();
+    let per_frame = [
+        (layout::FRAME_POSITIONS, vec![1, 6, 3]),
+        (layout::FRAME_ORIENTATIONS, vec![1, 6, 4]),
+        (layout::FRAME_VELOCITIES, vec![1, 6, 3]),
+        (layout::FRAME_BLOCK_DAMAGE, vec![1, 6]),
+        (layout::FRAME_BLOCK_STATE, vec![1, 6]),
+        (layout::FRAME_SPRING_STATES, vec![1, 20]),
+    ];
+    for (name, chunk) in per_frame {
+        let ds = file.dataset(name).unwrap();
+        assert_eq!(ds.chunk(), Some(chunk), "{name}");
+        assert!(ds.is_resizable(), "{name}");
+        let filters = ds.filters();
+        assert!(
+            filters
+                .iter()
+                .any(|f| matches!(f, hdf5::filters::Filter::Deflate(_))),
+            "{name}: {filters:?}"
+        );
+    }
+}
+
+#[test]
 fn interrupted_and_completed_status_round_trip() {
     let header = sample_header(2, 0);
     for status in [RunStatus::Interrupted { time: 1.25 }, RunStatus::Completed] {
