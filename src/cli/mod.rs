@@ -1,5 +1,8 @@
 //! Command-line interface: one module per subcommand.
 
+mod inspect;
+
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -24,11 +27,17 @@ pub enum Command {
     Run(run::RunArgs),
     /// Measure engine throughput (spring updates per second).
     Bench(bench::BenchArgs),
+    /// Print what a recording holds: model, frames, events and the run's summary.
+    Inspect {
+        /// The recording (.h5) to inspect.
+        file: PathBuf,
+    },
 }
 
 pub fn dispatch(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Run(args) => run::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Inspect { file } => inspect::run(&file),
     }
 }
