@@ -5,5 +5,6 @@
 //! scene file -> `scene::Scene` -> [`model::Model`] -> `pipeline::Simulation`
 //! -> [`record::Frame`] -> a [`record::FrameSink`] (HDF5 recorder or a live channel).
 
+pub mod contact;
 pub mod model;
 pub mod record;

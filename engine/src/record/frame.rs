@@ -254,8 +254,7 @@ impl Energies {
 
     /// Total that must stay constant; its drift is the balance error.
     pub fn balance(&self) -> f64 {
-        self.kinetic + self.potential + self.bond_work + self.damping + self.impact
-            + self.friction
+        self.kinetic + self.potential + self.bond_work + self.damping + self.impact + self.friction
             - self.input_work
     }
 }
@@ -355,9 +354,13 @@ pub struct StageTiming {
 pub enum RunStatus {
     Completed,
     /// Stopped by the user (Ctrl-C) at the given time.
-    Interrupted { time: f64 },
+    Interrupted {
+        time: f64,
+    },
     /// The state went non-finite; the message names block, time and stage.
-    NonFinite { message: String },
+    NonFinite {
+        message: String,
+    },
 }
 
 impl RunStatus {

@@ -1,0 +1,21 @@
+//! Contact and impact between blocks that share no interface, and with the ground
+//! (DESIGN §3.5): a hashed-grid broad phase, parry's cuboid manifolds, and an impulse
+//! solve with the successive impact hypothesis, velocity-dependent restitution and
+//! Coulomb friction, plus a position correction that adds no energy.
+
+pub mod broad_phase;
+pub mod free_flight;
+pub mod ground;
+mod impulse;
+pub mod narrow_phase;
+pub mod pair_filter;
+pub mod params;
+pub mod solver;
+
+#[cfg(test)]
+mod validation;
+
+pub use ground::GroundPlane;
+pub use pair_filter::PairFilter;
+pub use params::{ContactParams, RestitutionLaw};
+pub use solver::{ContactSolver, ContactStats};
