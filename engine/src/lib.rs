@@ -6,5 +6,6 @@
 //! -> [`record::Frame`] -> a [`record::FrameSink`] (HDF5 recorder or a live channel).
 
 pub mod contact;
+pub mod loads;
 pub mod model;
 pub mod record;
