@@ -5,7 +5,11 @@
 //! scene file -> `scene::Scene` -> [`model::Model`] -> `pipeline::Simulation`
 //! -> [`record::Frame`] -> a [`record::FrameSink`] (HDF5 recorder or a live channel).
 
+pub mod bond;
 pub mod contact;
+pub mod dynamics;
 pub mod loads;
 pub mod model;
+pub mod pipeline;
 pub mod record;
+pub mod scene;

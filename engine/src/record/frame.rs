@@ -45,10 +45,18 @@ pub enum SpringKind {
 }
 
 impl SpringKind {
+    pub const ALL: [SpringKind; 3] = [Self::ConcreteShell, Self::ConcreteCore, Self::Steel];
+
     pub fn from_u8(v: u8) -> Option<Self> {
-        [Self::ConcreteShell, Self::ConcreteCore, Self::Steel]
-            .get(v as usize)
-            .copied()
+        Self::ALL.get(v as usize).copied()
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SpringKind::ConcreteShell => "concrete shell",
+            SpringKind::ConcreteCore => "concrete core",
+            SpringKind::Steel => "steel",
+        }
     }
 }
 
@@ -65,16 +73,16 @@ pub enum SpringState {
 }
 
 impl SpringState {
+    pub const ALL: [SpringState; 5] = [
+        Self::Elastic,
+        Self::Cracked,
+        Self::Yielded,
+        Self::Crushed,
+        Self::Fractured,
+    ];
+
     pub fn from_u8(v: u8) -> Option<Self> {
-        [
-            Self::Elastic,
-            Self::Cracked,
-            Self::Yielded,
-            Self::Crushed,
-            Self::Fractured,
-        ]
-        .get(v as usize)
-        .copied()
+        Self::ALL.get(v as usize).copied()
     }
 
     /// Crushed and fractured springs are removed from the model for good.
@@ -104,19 +112,22 @@ pub enum BlockState {
     Yielded = 2,
     Broken = 3,
     FreeDebris = 4,
+    /// Destroyed by a blast (`remove`): no longer part of the model; not drawn.
+    Removed = 5,
 }
 
 impl BlockState {
+    pub const ALL: [BlockState; 6] = [
+        Self::Intact,
+        Self::Cracked,
+        Self::Yielded,
+        Self::Broken,
+        Self::FreeDebris,
+        Self::Removed,
+    ];
+
     pub fn from_u8(v: u8) -> Option<Self> {
-        [
-            Self::Intact,
-            Self::Cracked,
-            Self::Yielded,
-            Self::Broken,
-            Self::FreeDebris,
-        ]
-        .get(v as usize)
-        .copied()
+        Self::ALL.get(v as usize).copied()
     }
 
     pub fn name(self) -> &'static str {
@@ -126,6 +137,7 @@ impl BlockState {
             BlockState::Yielded => "yielded",
             BlockState::Broken => "crushed/fractured",
             BlockState::FreeDebris => "free debris",
+            BlockState::Removed => "removed",
         }
     }
 }
@@ -306,17 +318,17 @@ pub enum EventCause {
 }
 
 impl EventCause {
+    pub const ALL: [EventCause; 6] = [
+        Self::Cracked,
+        Self::Yielded,
+        Self::Crushed,
+        Self::Fractured,
+        Self::Separated,
+        Self::Removed,
+    ];
+
     pub fn from_u8(v: u8) -> Option<Self> {
-        [
-            Self::Cracked,
-            Self::Yielded,
-            Self::Crushed,
-            Self::Fractured,
-            Self::Separated,
-            Self::Removed,
-        ]
-        .get(v as usize)
-        .copied()
+        Self::ALL.get(v as usize).copied()
     }
 
     pub fn name(self) -> &'static str {
