@@ -352,6 +352,8 @@ pub struct GroundMotionOptions {
     /// Scale all components together so that the largest horizontal peak (or the
     /// vertical one if there is no horizontal component) is this many g.
     pub target_pga_g: Option<f64>,
+    /// Factor on all components when there is no target PGA (default 1).
+    pub scale: f64,
     /// Factor on time for reduced-scale models: under Froude–Cauchy similitude with
     /// length scale λ (model/prototype) time scales by √λ and acceleration by 1, so
     /// a 1:4 model uses 0.5 (default 1).
@@ -363,6 +365,7 @@ impl Default for GroundMotionOptions {
     fn default() -> Self {
         GroundMotionOptions {
             target_pga_g: None,
+            scale: 1.0,
             time_scale: 1.0,
             baseline: Baseline::EndAtRest,
         }
@@ -464,7 +467,7 @@ impl GroundMotion {
             records.iter().map(|(_, r)| r.peak()).fold(0.0, f64::max)
         };
         let scale = match options.target_pga_g {
-            None => 1.0,
+            None => options.scale,
             Some(target) => {
                 if !(target >= 0.0) || reference == 0.0 {
                     return Err(GroundMotionError::Invalid(format!(
@@ -494,6 +497,23 @@ impl GroundMotion {
             components[axis.index()] = Some(c);
         }
         Ok(GroundMotion { components, scale })
+    }
+
+    /// Reads a record by its extension: `.AT2` (PEER, g) or `.csv` (`csv_unit`).
+    pub fn read_record(
+        path: &Path,
+        csv_unit: AccelerationUnit,
+    ) -> Result<AccelerationRecord, GroundMotionError> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase();
+        if ext == "csv" || ext == "txt" {
+            AccelerationRecord::from_csv(path, csv_unit)
+        } else {
+            AccelerationRecord::from_at2(path)
+        }
     }
 
     /// Reads `.AT2` files (one per axis) with the given options.

@@ -93,6 +93,17 @@ impl Simulation {
         }
 
         let mut list: Vec<Box<dyn Stage>> = vec![Box::new(stages::integrate::Drift)];
+        let shaking = match &scene.ground_motion {
+            Some(g) => Some(ground_motion(g)?),
+            None => None,
+        };
+        if let Some((motion, start)) = &shaking {
+            list.push(Box::new(stages::ground_motion::GroundShaking::new(
+                &world,
+                motion.clone(),
+                *start,
+            )));
+        }
         if !scheduled.is_empty() {
             list.push(Box::new(stages::events::Events::new(scheduled)));
         }
@@ -116,6 +127,18 @@ impl Simulation {
             }));
         }
         list.push(Box::new(stages::integrate::Kick));
+        // After the second half-kick: work of the foundations, then impacts on the
+        // velocities the next drift will use.
+        if shaking.is_some() {
+            list.push(Box::new(stages::ground_motion::GroundWork::default()));
+        }
+        if fx.contacts {
+            list.push(Box::new(stages::contacts::Contacts::new(
+                &world,
+                stages::contacts::params(&scene.contact),
+                0.0,
+            )));
+        }
 
         let estimate = timestep::estimate(&world, fx.stiffness_damping);
         if estimate.critical < MIN_CRITICAL_STEP {
@@ -160,9 +183,13 @@ impl Simulation {
         self.stages.iter().map(|t| t.stage.name()).collect()
     }
 
-    /// Adds a stage before the second half kick (contacts come after it).
+    /// Adds a stage before the second half kick, or at the end (after it).
     pub fn insert_stage(&mut self, stage: Box<dyn Stage>, after_kick: bool) {
-        let kick = self.stages.len() - 1;
+        let kick = self
+            .stages
+            .iter()
+            .rposition(|t| t.stage.name() == "integrate")
+            .unwrap_or(self.stages.len());
         let at = if after_kick { self.stages.len() } else { kick };
         self.stages.insert(at, Timed::new(stage));
     }
@@ -361,6 +388,29 @@ impl Simulation {
         out.push(self.output.timing());
         out
     }
+}
+
+/// The ground motion of the scene's `[ground_motion]`, and its start time.
+fn ground_motion(
+    g: &crate::scene::GroundMotionSpec,
+) -> Result<(crate::loads::GroundMotion, f64), SceneError> {
+    use crate::loads::{AccelerationUnit, Axis, GroundMotion, GroundMotionOptions};
+    let mut records = Vec::new();
+    for (axis, path) in [Axis::X, Axis::Y, Axis::Z].into_iter().zip(&g.components) {
+        if let Some(p) = path {
+            let r = GroundMotion::read_record(p, AccelerationUnit::G)
+                .map_err(|e| g.origin.error(e.to_string()))?;
+            records.push((axis, r));
+        }
+    }
+    let options = GroundMotionOptions {
+        target_pga_g: g.target_pga.map(|a| a / crate::scene::G),
+        scale: g.scale,
+        time_scale: g.time_scale,
+        ..Default::default()
+    };
+    let motion = GroundMotion::new(&records, options).map_err(|e| g.origin.error(e.to_string()))?;
+    Ok((motion, g.start))
 }
 
 /// First non-finite block quantity, described; `None` when all is finite.

@@ -50,6 +50,8 @@ pub struct World {
     pub topology_changed: bool,
     /// Blocks destroyed by a blast: not integrated, no interfaces, not drawn.
     pub removed: Vec<bool>,
+    /// Contact figures summed over the run (impacts, losses, sweep-cap hits).
+    pub contact_totals: crate::contact::ContactStats,
 }
 
 impl World {
@@ -75,6 +77,7 @@ impl World {
             separated: Vec::new(),
             topology_changed: false,
             removed: vec![false; n],
+            contact_totals: Default::default(),
         }
     }
 
