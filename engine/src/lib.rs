@@ -7,7 +7,9 @@
 
 pub mod bench;
 pub mod bond;
+pub mod contact;
 pub mod dynamics;
+pub mod loads;
 pub mod model;
 pub mod pipeline;
 pub mod record;
