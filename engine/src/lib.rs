@@ -10,6 +10,7 @@ pub mod bond;
 pub mod contact;
 pub mod dynamics;
 pub mod loads;
+pub mod metrics;
 pub mod model;
 pub mod pipeline;
 pub mod record;

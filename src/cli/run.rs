@@ -67,6 +67,9 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         s.finish(&summary)?;
     }
     print_summary(&sim, &summary, &output);
+    if scene.effects.contacts {
+        report_collapse(&sim, &output, &scene.name)?;
+    }
     Ok(match summary.status {
         RunStatus::Completed => ExitCode::SUCCESS,
         RunStatus::Interrupted { .. } => ExitCode::from(130),
@@ -110,6 +113,39 @@ fn print_header(name: &str, sim: &Simulation) {
             .unwrap_or_default()
     );
     println!("stages     {}", sim.stage_names().join(" -> "));
+}
+
+/// Collapse mode and debris, and the top-view debris map next to the recording.
+fn report_collapse(sim: &Simulation, output: &Path, name: &str) -> anyhow::Result<()> {
+    if let Some(c) = sim.collapse() {
+        match (c.trigger, c.duration) {
+            (Some(t), Some(d)) => println!(
+                "collapse   triggered at {t:.3} s, lasted {d:.2} s{}",
+                if c.still_moving { " (still moving at the end)" } else { "" }
+            ),
+            _ => println!("collapse   no trigger: nothing broke"),
+        }
+        for (s, t) in &c.storey_failures {
+            println!("           storey {s} failed at {t:.3} s");
+        }
+        println!(
+            "mode       roof drop {:.2} m, roof drift {:.2} m towards {:.0} deg, columns tilted {:.1} deg",
+            c.roof_drop, c.roof_drift, c.overturning_direction_deg, c.overturning_angle_deg
+        );
+    }
+    if let Some(d) = sim.debris() {
+        println!(
+            "debris     beyond the footprint: +x {:.2} m, -x {:.2} m, +y {:.2} m, -y {:.2} m; max throw {:.2} m; pile {:.2} m",
+            d.extent[0], d.extent[1], d.extent[2], d.extent[3], d.max_throw, d.max_height
+        );
+        let map = output.with_file_name(format!(
+            "{}-debris.png",
+            output.file_stem().map_or("run".into(), |s| s.to_string_lossy())
+        ));
+        engine::metrics::map::draw(d, &map, &format!("Debris: {name}"))?;
+        println!("debris map {}", map.display());
+    }
+    Ok(())
 }
 
 /// The end-of-run report: status, figures, the energy balance, stage shares.

@@ -56,6 +56,10 @@ pub struct Simulation {
     /// output instants.
     nominal_dt: f64,
     output: output::Output,
+    tracker: crate::metrics::Tracker,
+    footprint: crate::metrics::Footprint,
+    collapse: Option<crate::metrics::CollapseReport>,
+    debris: Option<crate::metrics::DebrisReport>,
 }
 
 impl Simulation {
@@ -150,6 +154,7 @@ impl Simulation {
                     estimate.critical
                 )));
         }
+        let footprint = crate::metrics::Footprint::of(&world);
         let mut sim = Simulation {
             world,
             stages: list.into_iter().map(Timed::new).collect(),
@@ -167,6 +172,10 @@ impl Simulation {
             steps_since_estimate: 0,
             nominal_dt: 0.0,
             output: output::Output::default(),
+            tracker: crate::metrics::Tracker::default(),
+            footprint,
+            collapse: None,
+            debris: None,
         };
         sim.nominal_dt = sim.choose_step()?;
         sim.world.dt = sim.nominal_dt;
@@ -192,6 +201,26 @@ impl Simulation {
             .unwrap_or(self.stages.len());
         let at = if after_kick { self.stages.len() } else { kick };
         self.stages.insert(at, Timed::new(stage));
+    }
+
+    /// Collapse duration and mode, once a run has ended.
+    pub fn collapse(&self) -> Option<&crate::metrics::CollapseReport> {
+        self.collapse.as_ref()
+    }
+
+    /// Debris distribution, once a run has ended.
+    pub fn debris(&self) -> Option<&crate::metrics::DebrisReport> {
+        self.debris.as_ref()
+    }
+
+    /// Height of the building at rest: the highest block top [m].
+    pub fn building_height(&self) -> f64 {
+        let m = &self.header.model;
+        m.blocks
+            .iter()
+            .zip(&m.initial_positions)
+            .map(|(b, p)| p[2] + b.half_extents[2])
+            .fold(0.0, f64::max)
     }
 
     /// The step in use [s].
@@ -303,6 +332,7 @@ impl Simulation {
                 main_started = true;
             }
             if self.world.time >= next_output - 1e-9 * self.output_interval {
+                self.tracker.observe(&self.world);
                 if let Err(e) = self.output.emit(&mut self.world, sinks) {
                     status = RunStatus::NonFinite {
                         message: format!("recording failed: {e}"),
@@ -335,6 +365,7 @@ impl Simulation {
             let r = self.step();
             if let Err(e) = r {
                 // Keep what happened up to the failure: one last frame.
+                self.tracker.observe(&self.world);
                 let _ = self.output.emit(&mut self.world, sinks);
                 status = RunStatus::NonFinite { message: e.0 };
                 break;
@@ -345,6 +376,17 @@ impl Simulation {
             }
         }
         progress(&self.progress(start_time, wall));
+        self.tracker.observe(&self.world);
+        let collapse = crate::metrics::CollapseReport::compute(
+            &self.world,
+            &self.tracker,
+            &self.header.model.initial_positions,
+        );
+        let debris = crate::metrics::DebrisReport::compute(&self.world, self.footprint);
+        let mut metrics = collapse.metrics();
+        metrics.extend(debris.metrics(self.building_height()));
+        self.collapse = Some(collapse);
+        self.debris = Some(debris);
         let summary = RunSummary {
             status,
             steps: self.world.step,
@@ -355,7 +397,7 @@ impl Simulation {
             separations: self.world.counters.separations,
             energy_error: self.output.energy_error(),
             stages: self.timings(),
-            metrics: Vec::new(),
+            metrics,
         };
         let _ = self.output.flush_events(&mut self.world, sinks);
         summary
