@@ -102,9 +102,10 @@ pub const STATUS_COMPLETED: &str = "completed";
 pub const STATUS_INTERRUPTED: &str = "interrupted";
 pub const STATUS_NON_FINITE: &str = "non-finite";
 
-/// Deflate level of the frame datasets: level 4 compresses nearly as well as 9
-/// on float data after the shuffle filter, at a fraction of the time.
-const DEFLATE_LEVEL: u8 = 4;
+/// Deflate level of the frame datasets. On float data after the shuffle filter,
+/// level 1 gave files within 1 % of level 4's size and wrote faster
+/// (benches/recording.rs); compression is what limits the writer's throughput.
+const DEFLATE_LEVEL: u8 = 1;
 /// Rows per chunk of the small growing datasets (time, energies, events, ...):
 /// they are read whole (plots, event lists), so larger chunks read faster.
 const SMALL_ROWS_PER_CHUNK: usize = 256;
