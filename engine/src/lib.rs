@@ -5,7 +5,10 @@
 //! scene file -> `scene::Scene` -> [`model::Model`] -> `pipeline::Simulation`
 //! -> [`record::Frame`] -> a [`record::FrameSink`] (HDF5 recorder or a live channel).
 
+pub mod bench;
 pub mod bond;
+pub mod dynamics;
 pub mod model;
+pub mod pipeline;
 pub mod record;
 pub mod scene;

@@ -112,15 +112,18 @@ pub enum BlockState {
     Yielded = 2,
     Broken = 3,
     FreeDebris = 4,
+    /// Destroyed by a blast (`remove`): no longer part of the model; not drawn.
+    Removed = 5,
 }
 
 impl BlockState {
-    pub const ALL: [BlockState; 5] = [
+    pub const ALL: [BlockState; 6] = [
         Self::Intact,
         Self::Cracked,
         Self::Yielded,
         Self::Broken,
         Self::FreeDebris,
+        Self::Removed,
     ];
 
     pub fn from_u8(v: u8) -> Option<Self> {
@@ -134,6 +137,7 @@ impl BlockState {
             BlockState::Yielded => "yielded",
             BlockState::Broken => "crushed/fractured",
             BlockState::FreeDebris => "free debris",
+            BlockState::Removed => "removed",
         }
     }
 }
@@ -262,8 +266,7 @@ impl Energies {
 
     /// Total that must stay constant; its drift is the balance error.
     pub fn balance(&self) -> f64 {
-        self.kinetic + self.potential + self.bond_work + self.damping + self.impact
-            + self.friction
+        self.kinetic + self.potential + self.bond_work + self.damping + self.impact + self.friction
             - self.input_work
     }
 }
@@ -363,9 +366,13 @@ pub struct StageTiming {
 pub enum RunStatus {
     Completed,
     /// Stopped by the user (Ctrl-C) at the given time.
-    Interrupted { time: f64 },
+    Interrupted {
+        time: f64,
+    },
     /// The state went non-finite; the message names block, time and stage.
-    NonFinite { message: String },
+    NonFinite {
+        message: String,
+    },
 }
 
 impl RunStatus {
