@@ -171,7 +171,7 @@ fn inspect_prints_model_frames_events_and_summary() {
         "status         completed",
         "steps          5000",
         "broken springs 2",
-        "2.500e-3 (0.2500 %)",
+        "energy error   2.500e-3",
         "bond forces",
         "75.0%",
         "collapse_duration_s",

@@ -96,9 +96,8 @@ fn write_summary(w: &mut String, s: &RunSummary) -> anyhow::Result<()> {
     writeln!(w, "  separations    {}", s.separations)?;
     writeln!(
         w,
-        "  energy error   {:.3e} ({:.4} %)",
-        s.energy_error,
-        100.0 * s.energy_error
+        "  energy error   {:.3e} (of the energy scale)",
+        s.energy_error
     )?;
     if !s.stages.is_empty() {
         let total: f64 = s.stages.iter().map(|t| t.seconds).sum();
