@@ -4,7 +4,8 @@
 //! 100 000 springs and 2000 frames (about 1 GB of frame data before compression)
 //! to a temporary directory, reports the write rate and file size, then measures
 //! reading one frame chosen at random, as the viewer's timeline does.
-//! `RUBBLE_BENCH_BLOCKS` and `RUBBLE_BENCH_FRAMES` change the size.
+//! `RUBBLE_BENCH_BLOCKS` and `RUBBLE_BENCH_FRAMES` change the size. Run as a test
+//! (`cargo test --benches`) it uses a tiny recording.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -118,8 +119,10 @@ fn frame(header: &RecordingHeader, k: usize, seed: &mut u64) -> Frame {
 }
 
 fn bench(c: &mut Criterion) {
-    let blocks = env_or("RUBBLE_BENCH_BLOCKS", 5000);
-    let frames = env_or("RUBBLE_BENCH_FRAMES", 2000);
+    // `cargo test --all-targets` runs benches once without `--bench`: keep it small.
+    let benching = std::env::args().any(|a| a == "--bench");
+    let blocks = env_or("RUBBLE_BENCH_BLOCKS", if benching { 5000 } else { 20 });
+    let frames = env_or("RUBBLE_BENCH_FRAMES", if benching { 2000 } else { 5 });
     let dir = tempfile::tempdir().expect("temporary directory");
     let path = dir.path().join("bench.h5");
     let header = header(blocks);

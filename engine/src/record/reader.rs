@@ -52,6 +52,12 @@ pub enum RecordingError {
 
 type Result<T> = std::result::Result<T, RecordingError>;
 
+// The viewer reads recordings on a loader thread.
+const _: fn() = || {
+    fn assert_send<T: Send>() {}
+    assert_send::<Recording>();
+};
+
 /// Handles of the growing datasets, opened once.
 struct Growing {
     time: Dataset,
