@@ -308,7 +308,7 @@ impl Simulation {
             self.world.phase = Phase::Settling;
             self.world.settling_damping = s.damping;
         }
-        self.output.begin(&self.world);
+        self.output.begin(&mut self.world);
         let mut main_started = self.settling.is_none();
         loop {
             // Settling: ramp the static loads, then hand over at t = 0.

@@ -8,8 +8,6 @@ use crate::record::{BlockState, Frame, FrameSink, SinkError, SpringState, StageT
 
 #[derive(Default)]
 pub struct Output {
-    /// Potential energy of the configuration at t = 0 (the reference).
-    potential_ref: f64,
     /// Balance at t = 0, and the largest drift from it and energy scale since.
     balance_ref: f64,
     bond_work_ref: f64,
@@ -23,7 +21,7 @@ pub struct Output {
 }
 
 impl Output {
-    pub fn begin(&mut self, w: &World) {
+    pub fn begin(&mut self, w: &mut World) {
         self.springs_of_block = (0..w.blocks.len())
             .map(|b| {
                 w.adjacency
@@ -33,7 +31,7 @@ impl Output {
                     .sum()
             })
             .collect();
-        self.potential_ref = w.potential_energy();
+        w.reference_position = w.blocks.position.clone();
         self.main = false;
     }
 
@@ -45,7 +43,7 @@ impl Output {
         e.input_work = 0.0;
         e.impact = 0.0;
         e.friction = 0.0;
-        self.potential_ref = w.potential_energy();
+        w.reference_position = w.blocks.position.clone();
         self.main = true;
         self.update_energies(w);
         self.balance_ref = w.energies.balance();
@@ -56,7 +54,7 @@ impl Output {
 
     fn update_energies(&mut self, w: &mut World) {
         w.energies.kinetic = w.kinetic_energy();
-        w.energies.potential = w.potential_energy() - self.potential_ref;
+        w.energies.potential = w.potential_energy();
     }
 
     /// Largest balance drift over the main phase relative to the energy scale.

@@ -52,6 +52,8 @@ pub struct World {
     pub removed: Vec<bool>,
     /// Contact figures summed over the run (impacts, losses, sweep-cap hits).
     pub contact_totals: crate::contact::ContactStats,
+    /// Block positions the gravitational potential is measured from (t = 0).
+    pub reference_position: Vec<Vector3<f64>>,
 }
 
 impl World {
@@ -78,6 +80,7 @@ impl World {
             topology_changed: false,
             removed: vec![false; n],
             contact_totals: Default::default(),
+            reference_position: Vec::new(),
         }
     }
 
@@ -96,20 +99,31 @@ impl World {
         let b = &self.blocks;
         (0..b.len())
             .filter(|&i| !b.kinematic[i] && !self.removed[i])
-            .map(|i| {
-                0.5 * b.mass[i] * b.velocity[i].norm_squared()
-                    + 0.5 * b.angular_velocity[i].dot(&b.angular_momentum[i])
-            })
+            .map(|i| self.block_kinetic(i))
             .sum()
     }
 
-    /// Gravitational potential `Σ m g·(−z)` of the dynamic blocks [J] (absolute;
-    /// the recorded value is relative to t = 0).
+    /// Gravitational potential of block `i` relative to its reference position [J].
+    pub fn block_potential(&self, i: usize) -> f64 {
+        let b = &self.blocks;
+        let reference = self.reference_position.get(i).copied().unwrap_or_default();
+        -b.mass[i] * self.gravity.dot(&(b.position[i] - reference))
+    }
+
+    /// Gravitational potential of the dynamic blocks relative to the reference
+    /// positions (set at t = 0) [J].
     pub fn potential_energy(&self) -> f64 {
         let b = &self.blocks;
         (0..b.len())
             .filter(|&i| !b.kinematic[i] && !self.removed[i])
-            .map(|i| -b.mass[i] * self.gravity.dot(&b.position[i]))
+            .map(|i| self.block_potential(i))
             .sum()
+    }
+
+    /// Kinetic energy of block `i` [J].
+    pub fn block_kinetic(&self, i: usize) -> f64 {
+        let b = &self.blocks;
+        0.5 * b.mass[i] * b.velocity[i].norm_squared()
+            + 0.5 * b.angular_velocity[i].dot(&b.angular_momentum[i])
     }
 }

@@ -1,5 +1,9 @@
 //! Mass-proportional damping on velocity relative to the ground (DESIGN §3.4),
 //! plus the heavy settling damping before t = 0. Dissipation is booked.
+//!
+//! It damps the vibration of the bonded structure only: a block whose every
+//! interface is gone is free debris, and slowing its fall would be a drag that
+//! does not exist; its energy goes in impacts and friction instead.
 
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::World;
@@ -21,9 +25,14 @@ impl Stage for MassDamping {
         }
         let vg = w.ground.velocity;
         let b = &mut w.blocks;
+        let (adj, active) = (&w.adjacency, &w.interfaces.active);
         let mut power = 0.0;
         for i in 0..b.len() {
             if b.kinematic[i] || w.removed[i] {
+                continue;
+            }
+            let links = adj.of(i);
+            if !links.is_empty() && !links.iter().any(|&(f, _)| active[f as usize]) {
                 continue;
             }
             let f = -(b.velocity[i] - vg) * (alpha * b.mass[i]);

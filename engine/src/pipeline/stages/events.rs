@@ -71,6 +71,10 @@ pub fn apply(w: &mut World, e: &Scheduled) {
                     let (i, _) = w.adjacency.of(blk)[k];
                     cut(w, i as usize);
                 }
+                // The charge takes the block's energy out of the system.
+                if !w.blocks.kinematic[blk] && !w.removed[blk] {
+                    w.energies.input_work -= w.block_kinetic(blk) + w.block_potential(blk);
+                }
                 w.removed[blk] = true;
                 w.blocks.velocity[blk].fill(0.0);
                 w.blocks.angular_momentum[blk].fill(0.0);
