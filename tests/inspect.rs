@@ -146,6 +146,7 @@ fn inspect_prints_model_frames_events_and_summary() {
             },
         ],
         metrics: vec![("collapse_duration_s".into(), 0.08)],
+        debris: None,
     };
     write(&path, 6, Some(&summary));
 

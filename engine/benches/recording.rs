@@ -147,6 +147,7 @@ fn bench(c: &mut Criterion) {
         energy_error: 0.0,
         stages: vec![],
         metrics: vec![],
+        debris: None,
     };
     Box::new(recorder).finish(&summary).expect("finish");
     let seconds = start.elapsed().as_secs_f64();

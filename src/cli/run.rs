@@ -121,7 +121,11 @@ fn report_collapse(sim: &Simulation, output: &Path, name: &str) -> anyhow::Resul
         match (c.trigger, c.duration) {
             (Some(t), Some(d)) => println!(
                 "collapse   triggered at {t:.3} s, lasted {d:.2} s{}",
-                if c.still_moving { " (still moving at the end)" } else { "" }
+                if c.still_moving {
+                    " (still moving at the end)"
+                } else {
+                    ""
+                }
             ),
             _ => println!("collapse   no trigger: nothing broke"),
         }
@@ -140,7 +144,9 @@ fn report_collapse(sim: &Simulation, output: &Path, name: &str) -> anyhow::Resul
         );
         let map = output.with_file_name(format!(
             "{}-debris.png",
-            output.file_stem().map_or("run".into(), |s| s.to_string_lossy())
+            output
+                .file_stem()
+                .map_or("run".into(), |s| s.to_string_lossy())
         ));
         engine::metrics::map::draw(d, &map, &format!("Debris: {name}"))?;
         println!("debris map {}", map.display());

@@ -49,6 +49,8 @@ pub struct ContactStats {
     pub max_sweeps: u32,
     /// Deepest penetration found before correction [m].
     pub max_penetration: f64,
+    /// Steps in which the broad phase ran (zero while nothing is free).
+    pub broad_phase_runs: u64,
 }
 
 impl ContactStats {
@@ -64,6 +66,7 @@ impl ContactStats {
         self.cap_hits += other.cap_hits;
         self.max_sweeps = self.max_sweeps.max(other.max_sweeps);
         self.max_penetration = self.max_penetration.max(other.max_penetration);
+        self.broad_phase_runs += other.broad_phase_runs;
     }
 }
 
@@ -171,6 +174,7 @@ impl ContactSolver {
         if !filter.is_active() || blocks.is_empty() {
             return stats;
         }
+        stats.broad_phase_runs = 1;
         let n = blocks.len();
         let p = self.params;
         self.bounds(blocks, filter, dt);

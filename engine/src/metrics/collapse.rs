@@ -36,7 +36,10 @@ impl Tracker {
         for e in &w.events {
             let broke = matches!(
                 e.cause,
-                EventCause::Removed | EventCause::Crushed | EventCause::Fractured | EventCause::Separated
+                EventCause::Removed
+                    | EventCause::Crushed
+                    | EventCause::Fractured
+                    | EventCause::Separated
             );
             if broke && self.trigger.is_none() {
                 self.trigger = Some(e.time);
@@ -91,7 +94,10 @@ impl CollapseReport {
                 .rev()
                 .find(|&&(_, k)| k > REST_FRACTION * peak)
                 .map(|&(time, _)| time);
-            still_moving = t.kinetic.last().is_some_and(|&(_, k)| k > REST_FRACTION * peak);
+            still_moving = t
+                .kinetic
+                .last()
+                .is_some_and(|&(_, k)| k > REST_FRACTION * peak);
             duration = last_moving.map(|end| (end - t0).max(0.0));
         }
         // Storey failures: a storey fails when half of its columns broke apart.
@@ -131,11 +137,23 @@ impl CollapseReport {
             }
         }
         // The roof: the blocks of the top level that are not columns.
-        let top = b.info.iter().filter(|i| i.kind != MemberKind::Column).map(|i| i.storey).max().unwrap_or(0);
+        let top = b
+            .info
+            .iter()
+            .filter(|i| i.kind != MemberKind::Column)
+            .map(|i| i.storey)
+            .max()
+            .unwrap_or(0);
         let (mut now, mut then, mut m) = (Vector3::zeros(), Vector3::zeros(), 0.0);
         for i in 0..b.len() {
             let info = b.info[i];
-            if info.storey == top && matches!(info.kind, MemberKind::Beam | MemberKind::Joint | MemberKind::Slab) && !w.removed[i] {
+            if info.storey == top
+                && matches!(
+                    info.kind,
+                    MemberKind::Beam | MemberKind::Joint | MemberKind::Slab
+                )
+                && !w.removed[i]
+            {
                 now += b.position[i] * b.mass[i];
                 then += Vector3::from(initial[i]) * b.mass[i];
                 m += b.mass[i];
@@ -153,7 +171,11 @@ impl CollapseReport {
             still_moving,
             peak_kinetic: peak,
             storey_failures,
-            overturning_angle_deg: if mass > 0.0 { (tilt / mass).to_degrees() } else { 0.0 },
+            overturning_angle_deg: if mass > 0.0 {
+                (tilt / mass).to_degrees()
+            } else {
+                0.0
+            },
             overturning_direction_deg: direction,
             roof_drift: drift,
             roof_drop: drop,
@@ -164,9 +186,18 @@ impl CollapseReport {
     pub fn metrics(&self) -> Vec<(String, f64)> {
         let mut out = vec![
             ("collapse_peak_kinetic_j".to_string(), self.peak_kinetic),
-            ("collapse_still_moving".to_string(), f64::from(u8::from(self.still_moving))),
-            ("overturning_angle_deg".to_string(), self.overturning_angle_deg),
-            ("overturning_direction_deg".to_string(), self.overturning_direction_deg),
+            (
+                "collapse_still_moving".to_string(),
+                f64::from(u8::from(self.still_moving)),
+            ),
+            (
+                "overturning_angle_deg".to_string(),
+                self.overturning_angle_deg,
+            ),
+            (
+                "overturning_direction_deg".to_string(),
+                self.overturning_direction_deg,
+            ),
             ("roof_drift_m".to_string(), self.roof_drift),
             ("roof_drop_m".to_string(), self.roof_drop),
         ];

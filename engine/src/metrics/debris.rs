@@ -64,7 +64,9 @@ pub struct DebrisReport {
 impl DebrisReport {
     pub fn compute(w: &World, footprint: Footprint) -> DebrisReport {
         let b = &w.blocks;
-        let live: Vec<usize> = (0..b.len()).filter(|&i| !b.kinematic[i] && !w.removed[i]).collect();
+        let live: Vec<usize> = (0..b.len())
+            .filter(|&i| !b.kinematic[i] && !w.removed[i])
+            .collect();
         // World AABB of each block from its rotated half-extents.
         let aabb = |i: usize| {
             let r = b.rotation[i].abs();
@@ -73,7 +75,10 @@ impl DebrisReport {
         };
         let mut extent = [0.0f64; 4];
         let mut max_throw = 0.0f64;
-        let (mut lo, mut hi) = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
+        let (mut lo, mut hi) = (
+            Vector3::repeat(f64::INFINITY),
+            Vector3::repeat(f64::NEG_INFINITY),
+        );
         for &i in &live {
             let (a, c) = aabb(i);
             extent[0] = extent[0].max(c.x - footprint.max[0]);
@@ -88,7 +93,10 @@ impl DebrisReport {
             lo = Vector3::new(footprint.min[0], footprint.min[1], 0.0);
             hi = Vector3::new(footprint.max[0], footprint.max[1], 0.0);
         }
-        let origin = [lo.x.min(footprint.min[0]).floor() - CELL, lo.y.min(footprint.min[1]).floor() - CELL];
+        let origin = [
+            lo.x.min(footprint.min[0]).floor() - CELL,
+            lo.y.min(footprint.min[1]).floor() - CELL,
+        ];
         let nx = (((hi.x.max(footprint.max[0]) - origin[0]) / CELL).ceil() as usize + 1).min(4096);
         let ny = (((hi.y.max(footprint.max[1]) - origin[1]) / CELL).ceil() as usize + 1).min(4096);
         let mut heights = vec![0.0f64; nx * ny];
@@ -112,7 +120,11 @@ impl DebrisReport {
         let mut mass_by_distance = Vec::new();
         for &i in &live {
             let d = footprint.distance(b.position[i].x, b.position[i].y);
-            let band = if d <= 0.0 { 0 } else { 1 + (d / CELL).floor() as usize };
+            let band = if d <= 0.0 {
+                0
+            } else {
+                1 + (d / CELL).floor() as usize
+            };
             if mass_by_distance.len() <= band {
                 mass_by_distance.resize(band + 1, 0.0);
             }
@@ -132,6 +144,18 @@ impl DebrisReport {
         }
     }
 
+    /// The map and histogram as stored in recordings.
+    pub fn grid(&self) -> crate::record::DebrisGrid {
+        crate::record::DebrisGrid {
+            origin: self.origin,
+            cell: self.cell,
+            nx: self.nx as u32,
+            ny: self.ny as u32,
+            heights: self.heights.clone(),
+            mass_by_distance: self.mass_by_distance.clone(),
+        }
+    }
+
     pub fn metrics(&self, building_height: f64) -> Vec<(String, f64)> {
         let mut out = vec![
             ("debris_extent_plus_x_m".to_string(), self.extent[0]),
@@ -143,7 +167,10 @@ impl DebrisReport {
         ];
         if building_height > 0.0 {
             let reach = self.extent.iter().copied().fold(0.0, f64::max);
-            out.push(("debris_extent_over_height".to_string(), reach / building_height));
+            out.push((
+                "debris_extent_over_height".to_string(),
+                reach / building_height,
+            ));
         }
         out
     }

@@ -16,19 +16,34 @@ pub struct MapError {
 
 /// Heights from 0 to `max` on a white–yellow–red–brown scale.
 fn colour(t: f64) -> RGBColor {
-    let stops = [(255.0, 255.0, 255.0), (255.0, 220.0, 90.0), (220.0, 60.0, 30.0), (90.0, 20.0, 20.0)];
+    let stops = [
+        (255.0, 255.0, 255.0),
+        (255.0, 220.0, 90.0),
+        (220.0, 60.0, 30.0),
+        (90.0, 20.0, 20.0),
+    ];
     let t = t.clamp(0.0, 1.0) * (stops.len() - 1) as f64;
     let k = (t.floor() as usize).min(stops.len() - 2);
     let f = t - k as f64;
     let mix = |a: f64, b: f64| (a + (b - a) * f) as u8;
-    RGBColor(mix(stops[k].0, stops[k + 1].0), mix(stops[k].1, stops[k + 1].1), mix(stops[k].2, stops[k + 1].2))
+    RGBColor(
+        mix(stops[k].0, stops[k + 1].0),
+        mix(stops[k].1, stops[k + 1].1),
+        mix(stops[k].2, stops[k + 1].2),
+    )
 }
 
 /// Writes the map of `report` to `path`.
 pub fn draw(report: &DebrisReport, path: &Path, title: &str) -> Result<(), MapError> {
-    let err = |e: &dyn std::fmt::Display| MapError { path: path.display().to_string(), message: e.to_string() };
+    let err = |e: &dyn std::fmt::Display| MapError {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
     let (x0, y0) = (report.origin[0], report.origin[1]);
-    let (x1, y1) = (x0 + report.nx as f64 * report.cell, y0 + report.ny as f64 * report.cell);
+    let (x1, y1) = (
+        x0 + report.nx as f64 * report.cell,
+        y0 + report.ny as f64 * report.cell,
+    );
     // Keep metres square: the plot area follows the field's aspect ratio.
     let aspect = (y1 - y0) / (x1 - x0);
     let width = 900u32;
@@ -57,7 +72,10 @@ pub fn draw(report: &DebrisReport, path: &Path, title: &str) -> Result<(), MapEr
             (h > 0.0).then(|| {
                 let x = x0 + cx as f64 * report.cell;
                 let y = y0 + cy as f64 * report.cell;
-                Rectangle::new([(x, y), (x + report.cell, y + report.cell)], colour(h / max).filled())
+                Rectangle::new(
+                    [(x, y), (x + report.cell, y + report.cell)],
+                    colour(h / max).filled(),
+                )
             })
         }))
         .map_err(|e| err(&e))?;
@@ -77,7 +95,9 @@ pub fn draw(report: &DebrisReport, path: &Path, title: &str) -> Result<(), MapEr
             .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
             .map_err(|e| err(&e))?
             .label(format!("pile {h:.1} m"))
-            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], colour(h / max).filled()));
+            .legend(move |(x, y)| {
+                Rectangle::new([(x, y - 5), (x + 15, y + 5)], colour(h / max).filled())
+            });
     }
     chart
         .configure_series_labels()

@@ -213,6 +213,11 @@ impl Simulation {
         self.debris.as_ref()
     }
 
+    /// Whether the scene simulates contacts (and so leaves a debris field).
+    pub fn has_contacts(&self) -> bool {
+        self.stage_names().contains(&"contacts")
+    }
+
     /// Height of the building at rest: the highest block top [m].
     pub fn building_height(&self) -> f64 {
         let m = &self.header.model;
@@ -398,6 +403,11 @@ impl Simulation {
             energy_error: self.output.energy_error(),
             stages: self.timings(),
             metrics,
+            debris: self
+                .debris
+                .as_ref()
+                .filter(|_| self.has_contacts())
+                .map(|d| d.grid()),
         };
         let _ = self.output.flush_events(&mut self.world, sinks);
         summary

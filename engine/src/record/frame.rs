@@ -401,6 +401,23 @@ pub struct RunSummary {
     pub stages: Vec<StageTiming>,
     /// Named scalar results (collapse duration, debris extents, ...), SI units.
     pub metrics: Vec<(String, f64)>,
+    /// The debris field after the run, for scenes with contacts.
+    pub debris: Option<DebrisGrid>,
+}
+
+/// Pile-height map and mass against distance from the footprint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DebrisGrid {
+    /// Lower-left corner of the grid [m].
+    pub origin: [f64; 2],
+    /// Cell side [m].
+    pub cell: f64,
+    pub nx: u32,
+    pub ny: u32,
+    /// Highest debris top per cell, `ny` rows of `nx` from −y to +y [m].
+    pub heights: Vec<f64>,
+    /// Mass [kg] per 1 m band of distance from the footprint; band 0 is inside.
+    pub mass_by_distance: Vec<f64>,
 }
 
 /// Header of a recording: what is known before the first step.

@@ -96,6 +96,9 @@ pub const STAGE_SECONDS: &str = "summary/stages/seconds";
 pub const STAGE_CALLS: &str = "summary/stages/calls";
 pub const METRIC_NAME: &str = "summary/metrics/name";
 pub const METRIC_VALUE: &str = "summary/metrics/value";
+pub const DEBRIS_GRID: &str = "summary/debris/grid";
+pub const DEBRIS_HEIGHTS: &str = "summary/debris/heights";
+pub const DEBRIS_MASS: &str = "summary/debris/mass_by_distance";
 
 /// Values of `summary/status`.
 pub const STATUS_COMPLETED: &str = "completed";
@@ -159,6 +162,10 @@ pub struct SummaryDatasets {
     pub stage_calls: Dataset,
     pub metric_name: Dataset,
     pub metric_value: Dataset,
+    /// `[origin_x, origin_y, cell, nx, ny]`, one row when there is a debris map.
+    pub debris_grid: Dataset,
+    pub debris_heights: Dataset,
+    pub debris_mass: Dataset,
 }
 
 /// Truncates `s` to at most `N` bytes at a character boundary.
@@ -284,6 +291,11 @@ pub fn create_layout(file: &File, header: &RecordingHeader) -> hdf5::Result<Grow
 fn create_summary(summary: &Group) -> hdf5::Result<SummaryDatasets> {
     let stages = summary.create_group("stages")?;
     let metrics = summary.create_group("metrics")?;
+    let debris = summary.create_group("debris")?;
+    let debris_heights = growing::<f64>(&debris, "heights", &[], Chunks::Plain(4096))?;
+    write_units(&debris_heights, "m")?;
+    let debris_mass = growing::<f64>(&debris, "mass_by_distance", &[], Chunks::Plain(64))?;
+    write_units(&debris_mass, "kg")?;
     let one = |name: &str| growing::<f64>(summary, name, &[], Chunks::Plain(1));
     let wall_seconds = one("wall_seconds")?;
     write_units(&wall_seconds, "s")?;
@@ -313,6 +325,9 @@ fn create_summary(summary: &Group) -> hdf5::Result<SummaryDatasets> {
         stage_calls: growing::<u64>(&stages, "calls", &[], Chunks::Plain(16))?,
         metric_name: growing::<NameString>(&metrics, "name", &[], Chunks::Plain(16))?,
         metric_value: growing::<f64>(&metrics, "value", &[], Chunks::Plain(16))?,
+        debris_grid: growing::<f64>(&debris, "grid", &[5], Chunks::Plain(1))?,
+        debris_heights,
+        debris_mass,
     })
 }
 

@@ -11,7 +11,9 @@ use hdf5::{Dataset, File, H5Type};
 use ndarray::IxDyn;
 
 use super::layout::{self as l, MessageString, NameString};
-use super::{BlockRecord, Counters, Energies, Event, EventCause, Frame, InterfaceRecord};
+use super::{
+    BlockRecord, Counters, DebrisGrid, Energies, Event, EventCause, Frame, InterfaceRecord,
+};
 use super::{MemberKind, MemberRecord, ModelRecord, RecordingHeader, RunStatus, RunSummary};
 use super::{SpringKind, SpringRecord, StageTiming};
 
@@ -692,6 +694,25 @@ impl Reader<'_> {
             .zip(values)
             .map(|(name, value)| (name.as_str().to_owned(), value))
             .collect();
+        // Recordings from before the debris map have no such group.
+        let debris = match self.file.dataset(l::DEBRIS_GRID) {
+            Ok(grid) => {
+                let g: Vec<f64> = self.all(&grid, l::DEBRIS_GRID)?;
+                if g.len() == 5 {
+                    Some(DebrisGrid {
+                        origin: [g[0], g[1]],
+                        cell: g[2],
+                        nx: g[3] as u32,
+                        ny: g[4] as u32,
+                        heights: self.all(&all(l::DEBRIS_HEIGHTS)?, l::DEBRIS_HEIGHTS)?,
+                        mass_by_distance: self.all(&all(l::DEBRIS_MASS)?, l::DEBRIS_MASS)?,
+                    })
+                } else {
+                    None
+                }
+            }
+            Err(_) => None,
+        };
         Ok(Some(RunSummary {
             status,
             steps: self.first(&all(l::SUMMARY_STEPS)?, l::SUMMARY_STEPS)?,
@@ -704,6 +725,7 @@ impl Reader<'_> {
             energy_error: first(l::SUMMARY_ENERGY_ERROR)?,
             stages,
             metrics,
+            debris,
         }))
     }
 

@@ -123,6 +123,14 @@ fn sample_summary() -> RunSummary {
             ("collapse_duration_s".into(), 2.75),
             ("debris_extent_x_m".into(), -1.0),
         ],
+        debris: Some(DebrisGrid {
+            origin: [-2.0, -3.0],
+            cell: 1.0,
+            nx: 3,
+            ny: 2,
+            heights: vec![0.0, 1.5, 0.2, 0.0, 3.25, 0.0],
+            mass_by_distance: vec![5000.0, 120.0, 0.0, 7.5],
+        }),
     }
 }
 
@@ -225,6 +233,7 @@ fn interrupted_and_completed_status_round_trip() {
             status: status.clone(),
             stages: vec![],
             metrics: vec![],
+            debris: None,
             ..sample_summary()
         };
         Box::new(recorder).finish(&summary).unwrap();

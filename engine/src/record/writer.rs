@@ -374,6 +374,17 @@ impl FileWriter {
         put_rows(&s.metric_name, 0, &[k], &names)?;
         let values: Vec<f64> = r.metrics.iter().map(|(_, v)| *v).collect();
         put_rows(&s.metric_value, 0, &[k], &values)?;
+        if let Some(d) = &r.debris {
+            let grid = [d.origin[0], d.origin[1], d.cell, d.nx as f64, d.ny as f64];
+            put_rows(&s.debris_grid, 0, &[1, 5], &grid)?;
+            put_rows(&s.debris_heights, 0, &[d.heights.len()], &d.heights)?;
+            put_rows(
+                &s.debris_mass,
+                0,
+                &[d.mass_by_distance.len()],
+                &d.mass_by_distance,
+            )?;
+        }
         // The status row marks the summary complete, so it goes last.
         self.file.flush()?;
         let status: NameString = layout::fixed_string(status);
