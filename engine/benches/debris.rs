@@ -124,16 +124,40 @@ fn run_rubble(drops: &[Drop]) -> Outcome {
     }
     let filter = PairFilter::all_free(blocks.len());
     let ground = GroundPlane::at(0.0);
-    let mut solver = ContactSolver::new(ContactParams::default());
+    let mut params = ContactParams::default();
+    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
+    if let Some(v) = env("DEBRIS_REST") {
+        params.resting_speed = v;
+    }
+    if let Some(v) = env("DEBRIS_TOL") {
+        params.tolerance = v;
+    }
+    if let Some(v) = env("DEBRIS_SWEEPS") {
+        params.max_sweeps = v as u32;
+    }
+    let mut solver = ContactSolver::new(params);
     let gravity = Vector3::new(0.0, 0.0, -G);
     let mut caps = 0u64;
     let mut contacts = 0usize;
+    let trace = std::env::var("DEBRIS_TRACE").is_ok();
     let t0 = Instant::now();
-    for _ in 0..STEPS {
+    for k in 0..STEPS {
         free_flight::step(&mut blocks, &gravity, DT, |b| {
             let s = solver.step(b, &filter, &ground, DT);
             caps += s.cap_hits as u64;
             contacts = s.contacts;
+            if trace && k % 100 == 0 {
+                println!(
+                    "  step {k}: {} contacts, {} impacts, {} islands, {} caps, max sweeps {}, KE {:.3e}, wall {:.2} s",
+                    s.contacts,
+                    s.impacts,
+                    s.islands,
+                    s.cap_hits,
+                    s.max_sweeps,
+                    free_flight::kinetic_energy(b),
+                    t0.elapsed().as_secs_f64()
+                );
+            }
         });
     }
     let seconds = t0.elapsed().as_secs_f64();
@@ -148,7 +172,10 @@ fn run_rubble(drops: &[Drop]) -> Outcome {
                 .zip(blocks.orientation.iter().copied()),
             kinetic,
         ),
-        note: format!("{contacts} contacts at the end, {caps} island sweep caps"),
+        note: format!(
+            "{contacts} contacts at the end, {caps} island sweep caps; {:?}",
+            solver.times
+        ),
     }
 }
 
@@ -240,6 +267,9 @@ fn main() {
         let drops = scene(n);
         let ours = run_rubble(&drops);
         report("rubble (all threads)", n, &ours);
+        if std::env::var("DEBRIS_TRACE").is_ok() {
+            continue;
+        }
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(1)
             .build()

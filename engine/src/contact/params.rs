@@ -84,6 +84,14 @@ pub struct ContactParams {
     /// Fraction of last step's impulses applied first to persisting contacts
     /// (warm start; default 1.0: resting stacks converge in one sweep).
     pub warm_start: f64,
+    /// Debris at rest sleeps: skipped by the narrow phase and the solve, held in
+    /// place, until something hits it or a force moves it (default true).
+    pub sleep: bool,
+    /// Speed [m/s] (of the centre, and of the corners through the spin) below which
+    /// a block counts as still (default 0.01 m/s); five times it wakes a sleeper.
+    pub sleep_speed: f64,
+    /// Time [s] all blocks of an island must stay still before it sleeps (default 0.3 s).
+    pub sleep_time: f64,
 }
 
 impl Default for ContactParams {
@@ -101,6 +109,9 @@ impl Default for ContactParams {
             max_sweeps: 64,
             correction_sweeps: 8,
             warm_start: 1.0,
+            sleep: true,
+            sleep_speed: 0.01,
+            sleep_time: 0.3,
         }
     }
 }

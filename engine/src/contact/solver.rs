@@ -49,6 +49,8 @@ pub struct ContactStats {
     pub max_sweeps: u32,
     /// Deepest penetration found before correction [m].
     pub max_penetration: f64,
+    /// Blocks asleep after the step.
+    pub asleep: usize,
 }
 
 impl ContactStats {
@@ -64,6 +66,7 @@ impl ContactStats {
         self.cap_hits += other.cap_hits;
         self.max_sweeps = self.max_sweeps.max(other.max_sweeps);
         self.max_penetration = self.max_penetration.max(other.max_penetration);
+        self.asleep = other.asleep;
     }
 }
 
@@ -101,10 +104,24 @@ impl WarmCache {
     }
 }
 
+/// Wall time spent in each phase of [`ContactSolver::step`] so far [s]: bounds and
+/// broad phase, narrow phase, islands, constraint set-up, solve, write-back.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PhaseTimes {
+    pub broad: f64,
+    pub narrow: f64,
+    pub islands: f64,
+    pub build: f64,
+    pub solve: f64,
+    pub write_back: f64,
+}
+
 /// Contact detection and impact resolution between free blocks and the ground.
 #[derive(Debug, Default)]
 pub struct ContactSolver {
     pub params: ContactParams,
+    /// Accumulated wall time per phase, for profiling.
+    pub times: PhaseTimes,
     broad: BroadPhase,
     aabbs: Vec<Aabb>,
     margins: Vec<f64>,
@@ -124,6 +141,10 @@ pub struct ContactSolver {
     island_stats: Vec<IslandStats>,
     cache: WarmCache,
     next_cache: WarmCache,
+    /// Sleeping debris, and how long each block has been still [s].
+    asleep: Vec<bool>,
+    still: Vec<f64>,
+    island_still: Vec<f64>,
 }
 
 fn pair_key(p: (u32, u32)) -> u64 {
@@ -173,30 +194,49 @@ impl ContactSolver {
         }
         let n = blocks.len();
         let p = self.params;
+        let mut clock = std::time::Instant::now();
+        let mut lap = |slot: &mut f64| {
+            let now = std::time::Instant::now();
+            *slot += (now - clock).as_secs_f64();
+            clock = now;
+        };
+        self.asleep.resize(n, false);
+        self.still.resize(n, 0.0);
+        self.wake_disturbed(blocks, filter, dt);
         self.bounds(blocks, filter, dt);
 
-        // Broad phase, then block–ground candidates, in one sorted list.
+        // Broad phase, then block–ground candidates, in one sorted list. Pairs of
+        // blocks that cannot move (asleep or kinematic) are never candidates.
         let kin = &blocks.kinematic;
+        let asleep = &self.asleep;
+        let frozen = |i: usize| kin[i] || asleep[i];
         self.broad.find_pairs(
             &self.aabbs,
             |i| !filter.is_removed(i),
-            |i, j| !(kin[i] && kin[j]) && filter.may_touch(i, j),
+            |i, j| !(frozen(i) && frozen(j)) && filter.may_touch(i, j),
             &mut self.pairs,
         );
         let ground_reach = ground.height + p.margin + ground.velocity.z.abs() * dt;
         for i in 0..n {
-            if !kin[i] && !filter.is_removed(i) && self.aabbs[i].min.z <= ground_reach {
+            if !frozen(i) && !filter.is_removed(i) && self.aabbs[i].min.z <= ground_reach {
                 self.pairs.push((i as u32, GROUND));
             }
         }
         self.pairs.sort_unstable();
-
+        lap(&mut self.times.broad);
         self.narrow_phase(blocks, ground, dt);
+        self.wake_hit(blocks, dt);
+        lap(&mut self.times.narrow);
         self.make_islands(blocks);
+        lap(&mut self.times.islands);
         self.build_constraints(blocks, ground, dt, &mut stats);
+        lap(&mut self.times.build);
         self.solve(&mut stats);
+        lap(&mut self.times.solve);
         self.write_back(blocks, &mut stats);
+        self.update_sleep(blocks, dt, &mut stats);
         self.store_cache();
+        lap(&mut self.times.write_back);
         stats
     }
 
@@ -302,7 +342,8 @@ impl ContactSolver {
         self.body_of_block.resize(n, STATIC);
         self.bodies.clear();
         self.parent.clear();
-        let dynamic = |i: u32| i != GROUND && !blocks.kinematic[i as usize];
+        let asleep = &self.asleep;
+        let dynamic = |i: u32| i != GROUND && !blocks.kinematic[i as usize] && !asleep[i as usize];
         for (k, &(i, j)) in self.pairs.iter().enumerate() {
             if self.raw_count[k] == 0 {
                 continue;
@@ -635,6 +676,111 @@ impl ContactSolver {
             }
             blocks.refresh_angular_velocity(i);
         }
+    }
+
+    /// Wakes sleepers whose velocity something other than their weight changed (a
+    /// spring, an event, a load): undisturbed, a sleeper's drift velocity `v + ½Δt F/m`
+    /// is exactly `Δt F/m` here (its velocity was set to cancel the next half-kick).
+    fn wake_disturbed(&mut self, blocks: &BlockSet, filter: &PairFilter, dt: f64) {
+        if !self.params.sleep {
+            self.asleep.iter_mut().for_each(|a| *a = false);
+            return;
+        }
+        let limit = self.params.sleep_speed;
+        for i in 0..blocks.len() {
+            if !self.asleep[i] {
+                continue;
+            }
+            let kick = blocks.force[i] * (0.5 * dt * blocks.inv_mass[i]);
+            let spin = blocks.angular_velocity[i]
+                - blocks.inv_inertia_world(i) * (blocks.torque[i] * (0.5 * dt));
+            let reach = blocks.half_extents[i].norm();
+            if filter.is_removed(i)
+                || (blocks.velocity[i] - kick).norm() > limit
+                || spin.norm() * reach > limit
+            {
+                self.asleep[i] = false;
+                self.still[i] = 0.0;
+            }
+        }
+    }
+
+    /// Wakes a sleeper that a moving block approaches faster than five times the
+    /// sleep speed; slower contacts see it as fixed, so debris settling onto a
+    /// sleeping pile does not wake the pile.
+    fn wake_hit(&mut self, blocks: &BlockSet, dt: f64) {
+        let limit = 5.0 * self.params.sleep_speed;
+        for (k, &(i, j)) in self.pairs.iter().enumerate() {
+            let count = self.raw_count[k] as usize;
+            if count == 0 || j == GROUND {
+                continue;
+            }
+            let (i, j) = (i as usize, j as usize);
+            let (sleeper, mover, sign) = match (self.asleep[i], self.asleep[j]) {
+                (true, false) => (i, j, 1.0),
+                (false, true) => (j, i, -1.0),
+                _ => continue,
+            };
+            if blocks.kinematic[mover] {
+                continue;
+            }
+            let v =
+                blocks.velocity[mover] + blocks.force[mover] * (0.5 * dt * blocks.inv_mass[mover]);
+            let w = blocks.angular_velocity[mover];
+            let hit = self.raw[k * MAX_POINTS..k * MAX_POINTS + count]
+                .iter()
+                .any(|c| {
+                    let u = v + w.cross(&(c.point - blocks.position[mover]));
+                    // Normal from body 1 (i) to body 2 (j): the mover approaches when it
+                    // moves against the normal if it is body 2, along it if body 1.
+                    sign * c.normal.dot(&u) < -limit
+                });
+            if hit {
+                self.asleep[sleeper] = false;
+                self.still[sleeper] = 0.0;
+            }
+        }
+    }
+
+    /// Counts how long each block has been still; an island whose blocks have all
+    /// been still for `sleep_time` falls asleep. Sleepers get the velocity that the
+    /// next half-kick cancels, so they do not drift: at rest they stay exactly put.
+    fn update_sleep(&mut self, blocks: &mut BlockSet, dt: f64, stats: &mut ContactStats) {
+        let p = self.params;
+        if p.sleep {
+            let n = blocks.len();
+            for i in 0..n {
+                if !self.asleep[i] && self.body_of_block[i] == STATIC {
+                    self.still[i] = 0.0; // in flight
+                }
+            }
+            let islands = self.island_start.len() - 1;
+            self.island_still.clear();
+            self.island_still.resize(islands, f64::INFINITY);
+            for (k, b) in self.bodies.iter().enumerate() {
+                let i = b.block as usize;
+                let reach = blocks.half_extents[i].norm();
+                let still = b.v.norm() < p.sleep_speed && b.w.norm() * reach < p.sleep_speed;
+                self.still[i] = if still { self.still[i] + dt } else { 0.0 };
+                let isl = self.island_of_body[k] as usize;
+                self.island_still[isl] = self.island_still[isl].min(self.still[i]);
+            }
+            for (k, b) in self.bodies.iter().enumerate() {
+                if self.island_still[self.island_of_body[k] as usize] >= p.sleep_time {
+                    self.asleep[b.block as usize] = true;
+                }
+            }
+        }
+        let mut count = 0;
+        for i in 0..blocks.len() {
+            if self.asleep[i] {
+                count += 1;
+                blocks.velocity[i] = -blocks.force[i] * (0.5 * dt * blocks.inv_mass[i]);
+                blocks.angular_momentum[i] = -blocks.torque[i] * (0.5 * dt);
+                blocks.refresh_angular_velocity(i);
+            }
+        }
+        stats.asleep = count;
     }
 
     /// Keeps the impulses of resting contacts for the next step's warm start.

@@ -428,3 +428,41 @@ fn moving_ground_drags_a_block_and_books_its_work() {
     // Accelerated by sliding friction to the belt speed, it dissipates what it gains.
     assert!((t.friction_loss - gained).abs() < 0.01 * gained);
 }
+
+/// Debris at rest falls asleep and is held exactly in place; a block dropped on it
+/// wakes it, and both end resting.
+#[test]
+fn resting_debris_sleeps_and_wakes_when_hit() {
+    let mut blocks = BlockSet::default();
+    let half = [0.5, 0.5, 0.25];
+    add(&mut blocks, [0.0, 0.0, 0.25], half);
+    add(&mut blocks, [0.1, 0.0, 10.0], half);
+    let mut w = World::new(blocks, ContactParams::default(), 1e-3);
+    let mut s = ContactStats::default();
+    for _ in 0..600 {
+        s = w.step();
+    }
+    assert_eq!(s.asleep, 1, "the block on the ground sleeps");
+    let rest = w.blocks.position[0];
+    for _ in 0..400 {
+        s = w.step();
+        assert_eq!(w.blocks.position[0], rest, "held exactly while asleep");
+        if w.blocks.position[1].z < 1.0 {
+            break;
+        }
+    }
+    // Falling from ~9.5 m it hits at ~13 m/s: the sleeper wakes and is pushed down.
+    let mut woke = false;
+    for _ in 0..3000 {
+        s = w.step();
+        woke |= s.asleep == 0;
+    }
+    assert!(woke);
+    assert_eq!(s.asleep, 2, "both at rest in the end");
+    assert!((w.blocks.position[0].z - 0.25).abs() < 1e-3);
+    assert!(
+        (w.blocks.position[1].z - 0.75).abs() < 2e-3,
+        "{}",
+        w.blocks.position[1].z
+    );
+}
