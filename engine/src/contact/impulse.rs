@@ -159,7 +159,14 @@ pub fn solve_island(
     params: &ContactParams,
 ) -> IslandStats {
     let mut st = IslandStats::default();
-    if cs.iter().any(|c| c.impact) {
+    let impact = cs.iter().any(|c| c.impact);
+    let (tolerance, cap) = if impact {
+        (params.impact_tolerance, params.max_impact_sweeps)
+    } else {
+        (params.tolerance, params.max_sweeps)
+    };
+    let cap = cap.max(2);
+    if impact {
         order.sort_unstable_by(|&a, &b| {
             cs[b as usize]
                 .approach
@@ -176,7 +183,6 @@ pub fn solve_island(
             }
         }
     }
-    let cap = params.max_sweeps.max(2);
     let mut friction_phase = false;
     let mut converged = false;
     for sweep in 0..cap {
@@ -195,7 +201,7 @@ pub fn solve_island(
         }
         if !friction_phase {
             // Normal impulses settled (or half the budget spent): friction joins.
-            friction_phase = residual < params.tolerance || 2 * sweep >= cap;
+            friction_phase = residual < tolerance || 2 * sweep >= cap;
             if friction_phase {
                 residual = f64::INFINITY;
             }
@@ -233,7 +239,7 @@ pub fn solve_island(
             }
         }
         st.sweeps = sweep + 1;
-        if friction_phase && residual < params.tolerance {
+        if friction_phase && residual < tolerance {
             converged = true;
             break;
         }

@@ -60,7 +60,8 @@ pub struct ContactParams {
     /// Coulomb friction coefficient between a block and the ground (default 0.6).
     pub ground_friction: f64,
     /// Approach speed [m/s] below which a contact is resting, not an impact: its
-    /// restitution is 0, so blocks at rest do not bounce (default 0.05 m/s).
+    /// restitution is 0, so blocks at rest do not bounce and debris piles settle
+    /// (default 0.25 m/s: bounces lower than about 1 mm are not followed).
     pub resting_speed: f64,
     /// Contacts are kept while the gap is below this distance [m] plus the distance
     /// the pair can close in one step (speculative contacts; default 2 mm).
@@ -74,11 +75,16 @@ pub struct ContactParams {
     /// half-extent, that a fast approach may reach before it is stopped in advance
     /// (tunnelling guard; default 0.25).
     pub max_penetration_fraction: f64,
-    /// Velocity residual [m/s] at which the successive impact sweeps stop (default 1e-5).
+    /// Velocity residual [m/s] at which the sweeps over a resting island stop
+    /// (default 1e-4).
     pub tolerance: f64,
-    /// Most sweeps over the contacts of one island per step; reaching it is counted as
-    /// a cap hit (default 64).
+    /// Most sweeps over the contacts of a resting island per step; reaching it is
+    /// counted as a cap hit (default 32).
     pub max_sweeps: u32,
+    /// The same two for an island with an impact in it, resolved more tightly so
+    /// that simultaneous impacts stay symmetric (defaults 1e-5 m/s, 64).
+    pub impact_tolerance: f64,
+    pub max_impact_sweeps: u32,
     /// Sweeps of the position correction per step (default 8).
     pub correction_sweeps: u32,
     /// Fraction of last step's impulses applied first to persisting contacts
@@ -100,13 +106,15 @@ impl Default for ContactParams {
             restitution: RestitutionLaw::CONCRETE,
             friction: 0.6,
             ground_friction: 0.6,
-            resting_speed: 0.05,
+            resting_speed: 0.25,
             margin: 2e-3,
             slop: 1e-4,
             correction: 0.8,
             max_penetration_fraction: 0.25,
-            tolerance: 1e-5,
-            max_sweeps: 64,
+            tolerance: 1e-4,
+            max_sweeps: 32,
+            impact_tolerance: 1e-5,
+            max_impact_sweeps: 64,
             correction_sweeps: 8,
             warm_start: 1.0,
             sleep: true,

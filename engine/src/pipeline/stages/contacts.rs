@@ -32,6 +32,9 @@ pub fn params(spec: &ContactSpec) -> ContactParams {
         friction: spec.friction,
         ground_friction: spec.friction,
         max_sweeps: spec.max_iterations,
+        max_impact_sweeps: spec
+            .max_iterations
+            .max(ContactParams::default().max_impact_sweeps),
         ..ContactParams::default()
     }
 }
