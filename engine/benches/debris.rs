@@ -248,7 +248,45 @@ fn report(engine: &str, n: usize, o: &Outcome) {
     );
 }
 
+/// Times the broad phase alone on a flat random pile (`DEBRIS_BP=n`).
+fn broad_phase_only(n: usize) {
+    use engine::contact::broad_phase::{Aabb, BroadPhase};
+    let mut seed = 1u64;
+    let mut rnd = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let side = (n as f64).sqrt() * 0.9;
+    let boxes: Vec<Aabb> = (0..n)
+        .map(|_| {
+            let c = Vector3::new(rnd() * side, rnd() * side, 0.15);
+            let h = Vector3::new(0.2 + 0.3 * rnd(), 0.2 + 0.3 * rnd(), 0.16);
+            Aabb {
+                min: c - h,
+                max: c + h,
+            }
+        })
+        .collect();
+    let mut bp = BroadPhase::new();
+    let mut pairs = Vec::new();
+    let t0 = Instant::now();
+    for _ in 0..200 {
+        bp.find_pairs(&boxes, |_| true, |_, _| true, &mut pairs);
+    }
+    println!(
+        "broad phase: {n} boxes, {} pairs, {:.3} ms per call",
+        pairs.len(),
+        t0.elapsed().as_secs_f64() * 5.0
+    );
+}
+
 fn main() {
+    if let Some(n) = std::env::var("DEBRIS_BP").ok().and_then(|v| v.parse().ok()) {
+        broad_phase_only(n);
+        return;
+    }
     let mut sizes: Vec<usize> = std::env::args()
         .skip(1)
         .filter_map(|a| a.parse().ok())

@@ -194,10 +194,16 @@ impl BroadPhase {
     }
 }
 
+/// Cell hash, finished with the splitmix64 mixer: the low bits taken by the mask
+/// must depend on all bits of all three coordinates, or neighbouring cells pile
+/// into the same slots and buckets grow quadratic.
 fn hash(c: [i64; 3]) -> u64 {
-    (c[0] as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+    let mut h = (c[0] as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
         ^ (c[1] as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
-        ^ (c[2] as u64).wrapping_mul(0x1656_67B1_9E37_79F9)
+        ^ (c[2] as u64).wrapping_mul(0x1656_67B1_9E37_79F9);
+    h = (h ^ (h >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    h = (h ^ (h >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    h ^ (h >> 31)
 }
 
 #[cfg(test)]

@@ -144,6 +144,8 @@ pub struct ContactSolver {
     /// Sleeping debris, and how long each block has been still [s].
     asleep: Vec<bool>,
     still: Vec<f64>,
+    /// Force and torque on each sleeper when it fell asleep.
+    sleep_load: Vec<(Vector3<f64>, Vector3<f64>)>,
     island_still: Vec<f64>,
 }
 
@@ -202,6 +204,8 @@ impl ContactSolver {
         };
         self.asleep.resize(n, false);
         self.still.resize(n, 0.0);
+        self.sleep_load
+            .resize(n, (Vector3::zeros(), Vector3::zeros()));
         self.wake_disturbed(blocks, filter, dt);
         self.bounds(blocks, filter, dt);
 
@@ -678,9 +682,10 @@ impl ContactSolver {
         }
     }
 
-    /// Wakes sleepers whose velocity something other than their weight changed (a
-    /// spring, an event, a load): undisturbed, a sleeper's drift velocity `v + ½Δt F/m`
-    /// is exactly `Δt F/m` here (its velocity was set to cancel the next half-kick).
+    /// Wakes sleepers that something disturbed: a velocity change (an event), or a
+    /// force or torque other than the one they fell asleep under (a spring, a load)
+    /// large enough to change their speed by a tenth of the sleep speed in a step.
+    /// Undisturbed, a sleeper's velocity here is exactly the half-kick `½Δt F/m`.
     fn wake_disturbed(&mut self, blocks: &BlockSet, filter: &PairFilter, dt: f64) {
         if !self.params.sleep {
             self.asleep.iter_mut().for_each(|a| *a = false);
@@ -695,9 +700,14 @@ impl ContactSolver {
             let spin = blocks.angular_velocity[i]
                 - blocks.inv_inertia_world(i) * (blocks.torque[i] * (0.5 * dt));
             let reach = blocks.half_extents[i].norm();
+            let (f0, t0) = self.sleep_load[i];
+            let df = (blocks.force[i] - f0).norm() * blocks.inv_mass[i] * dt;
+            let dt_spin =
+                (blocks.inv_inertia_world(i) * (blocks.torque[i] - t0)).norm() * reach * dt;
             if filter.is_removed(i)
                 || (blocks.velocity[i] - kick).norm() > limit
                 || spin.norm() * reach > limit
+                || df.max(dt_spin) > 0.1 * limit
             {
                 self.asleep[i] = false;
                 self.still[i] = 0.0;
@@ -767,7 +777,9 @@ impl ContactSolver {
             }
             for (k, b) in self.bodies.iter().enumerate() {
                 if self.island_still[self.island_of_body[k] as usize] >= p.sleep_time {
-                    self.asleep[b.block as usize] = true;
+                    let i = b.block as usize;
+                    self.asleep[i] = true;
+                    self.sleep_load[i] = (blocks.force[i], blocks.torque[i]);
                 }
             }
         }

@@ -466,3 +466,30 @@ fn resting_debris_sleeps_and_wakes_when_hit() {
         w.blocks.position[1].z
     );
 }
+
+/// A sleeper wakes when a new force acts on it (a spring, a load), not only when hit.
+#[test]
+fn sleeper_wakes_under_a_new_force() {
+    let mut blocks = BlockSet::default();
+    add(&mut blocks, [0.0, 0.0, 0.25], [0.5, 0.5, 0.25]);
+    let mut w = World::new(blocks, ContactParams::default(), 1e-3);
+    let mut s = ContactStats::default();
+    for _ in 0..600 {
+        s = w.step();
+    }
+    assert_eq!(s.asleep, 1);
+    // A horizontal push above friction (0.8 g per unit mass, with μ = 0.6).
+    let pushed = gravity() + Vector3::new(0.8 * G, 0.0, 0.0);
+    let (solver, filter, ground, dt) = (&mut w.solver, &w.filter, &w.ground, w.dt);
+    for _ in 0..200 {
+        step(&mut w.blocks, &pushed, dt, |b| {
+            s = solver.step(b, filter, ground, dt);
+        });
+    }
+    assert_eq!(s.asleep, 0);
+    assert!(
+        w.blocks.velocity[0].x > 0.1,
+        "it slides: {:?}",
+        w.blocks.velocity[0]
+    );
+}

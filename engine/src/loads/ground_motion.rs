@@ -161,7 +161,7 @@ impl AccelerationRecord {
         let Some(h) = header else {
             return Err(GroundMotionError::MissingHeader {
                 file: err_file(),
-                line: lines.len().min(10).max(1),
+                line: lines.len().clamp(1, 10),
             });
         };
         let text_h = lines[h];
@@ -177,7 +177,7 @@ impl AccelerationRecord {
         let dt: f64 = header_field(text_h, "DT")
             .and_then(|s| s.parse().ok())
             .ok_or_else(|| bad("DT"))?;
-        if !(dt > 0.0) {
+        if dt.is_nan() || dt <= 0.0 {
             return Err(GroundMotionError::NonPositiveDt {
                 file: err_file(),
                 line: h + 1,
@@ -271,8 +271,8 @@ impl AccelerationRecord {
                 } else {
                     step
                 };
-                if !(step > 0.0) || (step - expected).abs() > 1e-6 * expected {
-                    if !(step > 0.0) && times.len() == 1 {
+                if step.is_nan() || step <= 0.0 || (step - expected).abs() > 1e-6 * expected {
+                    if (step.is_nan() || step <= 0.0) && times.len() == 1 {
                         return Err(GroundMotionError::NonPositiveDt {
                             file: file.to_path_buf(),
                             line: k + 1,
@@ -441,7 +441,7 @@ impl GroundMotion {
                 records.len()
             )));
         }
-        if !(options.time_scale > 0.0) {
+        if options.time_scale.is_nan() || options.time_scale <= 0.0 {
             return Err(GroundMotionError::Invalid(format!(
                 "time scale must be positive, found {}",
                 options.time_scale
@@ -469,7 +469,7 @@ impl GroundMotion {
         let scale = match options.target_pga_g {
             None => options.scale,
             Some(target) => {
-                if !(target >= 0.0) || reference == 0.0 {
+                if target.is_nan() || target < 0.0 || reference == 0.0 {
                     return Err(GroundMotionError::Invalid(format!(
                         "cannot scale to a PGA of {target} g: the records peak at {} g",
                         reference / STANDARD_GRAVITY
