@@ -104,11 +104,13 @@ impl World {
     }
 
     /// Gravitational potential `Σ m g·(−z)` of the dynamic blocks [J] (absolute;
-    /// the recorded value is relative to t = 0).
+    /// the recorded value is relative to t = 0). Removed blocks count where they
+    /// were destroyed: they no longer move, so their share is constant and a
+    /// blast does not appear as released energy in the balance.
     pub fn potential_energy(&self) -> f64 {
         let b = &self.blocks;
         (0..b.len())
-            .filter(|&i| !b.kinematic[i] && !self.removed[i])
+            .filter(|&i| !b.kinematic[i])
             .map(|i| -b.mass[i] * self.gravity.dot(&b.position[i]))
             .sum()
     }

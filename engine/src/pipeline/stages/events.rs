@@ -71,6 +71,13 @@ pub fn apply(w: &mut World, e: &Scheduled) {
                     let (i, _) = w.adjacency.of(blk)[k];
                     cut(w, i as usize);
                 }
+                if !w.removed[blk] && !w.blocks.kinematic[blk] {
+                    // The charge destroys the block's motion with its material:
+                    // booked as work absorbed by damage, so the balance closes.
+                    let b = &w.blocks;
+                    w.energies.bond_work += 0.5 * b.mass[blk] * b.velocity[blk].norm_squared()
+                        + 0.5 * b.angular_velocity[blk].dot(&b.angular_momentum[blk]);
+                }
                 w.removed[blk] = true;
                 w.blocks.velocity[blk].fill(0.0);
                 w.blocks.angular_momentum[blk].fill(0.0);
