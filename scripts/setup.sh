@@ -18,6 +18,8 @@ fi
 if ! ldconfig -p 2>/dev/null | grep -q libEGL.so.1; then
     need+=(libegl1 libgl1-mesa-dri)
 fi
+# Text in the accuracy study's plot (rubble study accuracy).
+[ -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || need+=(fonts-dejavu-core)
 # The window smoke test runs under a virtual X server.
 command -v xvfb-run >/dev/null 2>&1 || need+=(xvfb xauth)
 

@@ -14,3 +14,4 @@ pub mod model;
 pub mod pipeline;
 pub mod record;
 pub mod scene;
+pub mod study;

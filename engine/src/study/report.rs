@@ -1,0 +1,197 @@
+//! The study's Markdown report: one table per swept choice, and the knee of
+//! each error–cost curve.
+
+use std::fmt::Write;
+
+use super::{Case, Outcome};
+
+/// How far from the best error a setting may be and still count as "as good"
+/// at the knee: one percentage point.
+pub const KNEE_TOLERANCE: f64 = 0.01;
+
+/// The setting a row varies, in the words of the scene file.
+pub fn setting_of(case: &Case) -> String {
+    let s = &case.settings;
+    match case.varies {
+        "safety factor" => format!("safety_factor = {}", s.safety_factor),
+        "blocks per member" => format!("{} blocks per member", s.blocks_per_member),
+        "lattice" => format!(
+            "{}, refinement {}",
+            if s.moment_preserving {
+                "moment-preserving"
+            } else {
+                "centroid"
+            },
+            s.refinement
+        ),
+        "impact law" => format!(
+            "{}, safety_factor = {}",
+            s.impact_law.label(),
+            s.safety_factor
+        ),
+        _ => s.label(),
+    }
+}
+
+/// Cheapest run whose |error| is within [`KNEE_TOLERANCE`] of the best of `runs`.
+pub fn knee<'a>(runs: &[&'a (Case, Outcome)]) -> Option<&'a (Case, Outcome)> {
+    let best = runs
+        .iter()
+        .map(|(_, o)| o.error.abs())
+        .fold(f64::INFINITY, f64::min);
+    runs.iter()
+        .copied()
+        .filter(|(_, o)| o.error.abs() <= best + KNEE_TOLERANCE)
+        .min_by(|a, b| a.1.wall_seconds.total_cmp(&b.1.wall_seconds))
+}
+
+/// The report: `command` regenerates it, `machine` describes where it ran,
+/// `plot` is the picture's file name beside it.
+pub fn markdown(runs: &[(Case, Outcome)], command: &str, machine: &str, plot: &str) -> String {
+    let mut md = String::new();
+    let total: f64 = runs.iter().map(|(_, o)| o.wall_seconds).sum();
+    let _ = writeln!(md, "# What accuracy costs in time\n");
+    let _ = writeln!(
+        md,
+        "Reference problems with known answers, run through the whole pipeline \
+         (scene -> model -> simulation) while one modelling choice at a time is \
+         varied around the engine's defaults (safety factor 0.5, 4 blocks per \
+         member, the paper's 8 + 8 lattices, moment-preserving placement, the \
+         concrete impact law e(v)). Error = measured / expected − 1; wall time \
+         covers model generation and the whole run (settling included).\n"
+    );
+    let _ = writeln!(md, "Regenerate with\n\n```\n{command}\n```\n");
+    let _ = writeln!(
+        md,
+        "Machine: {machine}. {} runs, {total:.0} s in all.\n",
+        runs.len()
+    );
+    let _ = writeln!(md, "![error against wall time]({plot})\n");
+    let _ = writeln!(md, "## Problems\n");
+    let _ = writeln!(
+        md,
+        "* **cantilever tip deflection**: 4 m column, 500 × 500 mm, 8 bars of 22 mm, \
+         linear springs, 20 kN tip load ramped in under damping; expected: \
+         Timoshenko beam (bending + shear) to the load point at the top block's \
+         centre.\n\
+         * **cantilever first period**: the same column set swinging by initial \
+         velocities in the first mode's shape, undamped; expected: Dunkerley's \
+         combination of the bending and shear frequencies.\n\
+         * **free fall of a storey-removed frame**: 2-storey 1-bay planar frame \
+         (4.2 + 3.6 m, 6 m bay), settled under gravity, every ground-storey column \
+         removed at t = 0, damping off, contacts on; measured: time of the first \
+         impact of the upper structure; expected: rigid free fall from its lowest \
+         point at t = 0, sqrt(2h/g) (with the small downward speed then).\n\
+         * **drop-test rebound**: a 500 × 500 × 500 mm block released flat 1 m above \
+         the ground; expected: e(v)² h with v = sqrt(2gh) and e from the impact \
+         law. Once the block is free no spring limits the step, so the engine \
+         takes its largest step (1 ms) whatever the safety factor.\n"
+    );
+    let mut groups: Vec<&str> = Vec::new();
+    for (c, _) in runs {
+        if !groups.contains(&c.varies) {
+            groups.push(c.varies);
+        }
+    }
+    for g in groups {
+        let _ = writeln!(md, "## {}\n", capitalise(g));
+        let _ = writeln!(
+            md,
+            "| problem | setting | expected | measured | error | wall [s] | steps |\n|---|---|---:|---:|---:|---:|---:|"
+        );
+        let rows: Vec<&(Case, Outcome)> = runs.iter().filter(|(c, _)| c.varies == g).collect();
+        for (c, o) in &rows {
+            let (_, unit) = c.problem.quantity();
+            let _ = writeln!(
+                md,
+                "| {} | {} | {:.4} {unit} | {:.4} {unit} | {:+.3} % | {:.2} | {} |",
+                c.problem.title(),
+                setting_of(c),
+                o.expected,
+                o.measured,
+                o.error * 100.0,
+                o.wall_seconds,
+                o.steps
+            );
+        }
+        let _ = writeln!(md);
+        let mut problems: Vec<_> = rows.iter().map(|(c, _)| c.problem).collect();
+        problems.dedup();
+        for p in problems {
+            let same: Vec<&(Case, Outcome)> = rows
+                .iter()
+                .copied()
+                .filter(|(c, _)| c.problem == p)
+                .collect();
+            if same.len() < 2 {
+                continue;
+            }
+            if let Some((c, o)) = knee(&same) {
+                let _ = writeln!(
+                    md,
+                    "Knee for the {}: **{}** (error {:+.3} %, {:.2} s): the cheapest \
+                     setting within {} percentage point of the best.\n",
+                    p.title(),
+                    setting_of(c),
+                    o.error * 100.0,
+                    o.wall_seconds,
+                    KNEE_TOLERANCE * 100.0
+                );
+            }
+        }
+    }
+    md
+}
+
+fn capitalise(s: &str) -> String {
+    let mut c = s.chars();
+    match c.next() {
+        Some(f) => f.to_uppercase().collect::<String>() + c.as_str(),
+        None => String::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::{Problem, Settings};
+
+    fn run(varies: &'static str, error: f64, wall: f64, sf: f64) -> (Case, Outcome) {
+        let settings = Settings {
+            safety_factor: sf,
+            ..Settings::DEFAULT
+        };
+        (
+            Case {
+                varies,
+                problem: Problem::CantileverPeriod,
+                settings,
+            },
+            Outcome {
+                problem: Problem::CantileverPeriod,
+                settings,
+                expected: 1.0,
+                measured: 1.0 + error,
+                error,
+                wall_seconds: wall,
+                steps: 10,
+            },
+        )
+    }
+
+    #[test]
+    fn knee_is_the_cheapest_run_near_the_best_error() {
+        let runs = [
+            run("safety factor", 0.001, 10.0, 0.1),
+            run("safety factor", 0.004, 2.0, 0.5),
+            run("safety factor", 0.05, 1.0, 1.0),
+        ];
+        let refs: Vec<_> = runs.iter().collect();
+        let k = knee(&refs).unwrap();
+        assert_eq!(k.0.settings.safety_factor, 0.5);
+        let md = markdown(&runs, "rubble study accuracy", "2 cores", "plot.png");
+        assert!(md.contains("| cantilever first period | safety_factor = 0.5 |"));
+        assert!(md.contains("Knee for the cantilever first period: **safety_factor = 0.5**"));
+        assert!(md.contains("```\nrubble study accuracy\n```"));
+    }
+}

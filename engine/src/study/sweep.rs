@@ -1,0 +1,109 @@
+//! The runs of a study: each swept choice varied one at a time around the
+//! engine's defaults, on the problems it affects.
+
+use super::{ImpactLaw, Problem, Settings};
+
+/// How much of the study to run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sweep {
+    /// Every setting (a few minutes on 2 cores, release build).
+    Full,
+    /// Two values of each choice (about a minute in release).
+    Quick,
+}
+
+/// One run to make: which choice it varies, the problem and the settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Case {
+    /// The choice this run varies (`"safety factor"`, `"blocks per member"`,
+    /// `"lattice"`, `"impact law"`), for grouping in the report.
+    pub varies: &'static str,
+    pub problem: Problem,
+    pub settings: Settings,
+}
+
+/// The cases of a sweep, in report order (the defaults' run appears once per group).
+pub fn cases(sweep: Sweep) -> Vec<Case> {
+    let d = Settings::DEFAULT;
+    let quick = sweep == Sweep::Quick;
+    let mut out = Vec::new();
+    let mut add = |varies, problem, settings| {
+        out.push(Case {
+            varies,
+            problem,
+            settings,
+        })
+    };
+
+    let factors: &[f64] = if quick {
+        &[0.5, 1.0]
+    } else {
+        &[0.1, 0.25, 0.5, 0.75, 1.0]
+    };
+    for p in [Problem::CantileverPeriod, Problem::FreeFall] {
+        for &sf in factors {
+            add(
+                "safety factor",
+                p,
+                Settings {
+                    safety_factor: sf,
+                    ..d
+                },
+            );
+        }
+    }
+
+    let blocks: &[u32] = if quick { &[2, 4] } else { &[2, 4, 8, 16] };
+    for p in [
+        Problem::CantileverDeflection,
+        Problem::CantileverPeriod,
+        Problem::FreeFall,
+    ] {
+        for &n in blocks {
+            add(
+                "blocks per member",
+                p,
+                Settings {
+                    blocks_per_member: n,
+                    ..d
+                },
+            );
+        }
+    }
+
+    let lattices: &[(bool, u32)] = if quick {
+        &[(false, 1), (true, 1)]
+    } else {
+        &[(false, 1), (false, 2), (false, 4), (true, 1), (true, 2)]
+    };
+    for p in [Problem::CantileverDeflection, Problem::CantileverPeriod] {
+        for &(mp, r) in lattices {
+            add(
+                "lattice",
+                p,
+                Settings {
+                    moment_preserving: mp,
+                    refinement: r,
+                    ..d
+                },
+            );
+        }
+    }
+
+    let laws: &[ImpactLaw] = &[ImpactLaw::Concrete, ImpactLaw::Constant(0.5)];
+    let rebound_factors: &[f64] = if quick { &[0.5] } else { &[0.5, 1.0] };
+    for &law in laws {
+        for &sf in rebound_factors {
+            add(
+                "impact law",
+                Problem::Rebound,
+                Settings {
+                    impact_law: law,
+                    safety_factor: sf,
+                    ..d
+                },
+            );
+        }
+    }
+    out
+}
