@@ -8,7 +8,9 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 pub mod bench;
+mod plot;
 pub mod run;
+pub mod study;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -27,6 +29,11 @@ pub enum Command {
     Run(run::RunArgs),
     /// Measure engine throughput (spring updates per second).
     Bench(bench::BenchArgs),
+    /// Studies over modelling choices; `accuracy`: error against wall time.
+    Study {
+        #[command(subcommand)]
+        what: study::StudyCommand,
+    },
     /// Print what a recording holds: model, frames, events and the run's summary.
     Inspect {
         /// The recording (.h5) to inspect.
@@ -39,5 +46,6 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Run(args) => run::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Inspect { file } => inspect::run(&file),
+        Command::Study { what } => study::run(what),
     }
 }

@@ -1,0 +1,125 @@
+//! The accuracy study's picture: |error| against wall time, log axes, one
+//! colour per reference problem, the engine's defaults ringed.
+
+use std::path::Path;
+
+use anyhow::{Context, bail};
+use plotters::prelude::*;
+use plotters::style::{FontStyle, register_font};
+
+use engine::study::{Case, Outcome, Problem, Settings};
+
+/// Font for the plot's text; `RUBBLE_FONT` overrides it. `scripts/setup.sh`
+/// installs it (Debian `fonts-dejavu-core`).
+pub const DEFAULT_FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+
+/// A registered font, proof that the plot can draw text.
+pub struct Font(());
+
+/// Reads and registers the plot's font, or says how to get one.
+pub fn load_font() -> anyhow::Result<Font> {
+    let path = std::env::var("RUBBLE_FONT").unwrap_or_else(|_| DEFAULT_FONT.to_string());
+    let bytes = std::fs::read(&path).map_err(|e| {
+        anyhow::anyhow!(
+            "the plot needs a TrueType font and {path} cannot be read ({e}); install \
+             fonts-dejavu-core (scripts/setup.sh does) or point RUBBLE_FONT at a .ttf file"
+        )
+    })?;
+    // Registered fonts live for the whole process.
+    let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+    if register_font("sans-serif", FontStyle::Normal, bytes).is_err() {
+        bail!("{path} is not a font that can be read (expected TrueType/OpenType)");
+    }
+    Ok(Font(()))
+}
+
+fn colour(p: Problem) -> RGBColor {
+    match p {
+        Problem::CantileverDeflection => RGBColor(31, 119, 180),
+        Problem::CantileverPeriod => RGBColor(255, 127, 14),
+        Problem::FreeFall => RGBColor(44, 160, 44),
+        Problem::Rebound => RGBColor(214, 39, 40),
+    }
+}
+
+/// Smallest |error| drawn [%]: exact answers sit on the bottom edge.
+const FLOOR: f64 = 1e-4;
+
+/// Writes the PNG of `runs` to `file`.
+pub fn error_against_time(
+    runs: &[(Case, Outcome)],
+    file: &Path,
+    _font: Font,
+) -> anyhow::Result<()> {
+    let pct = |o: &Outcome| (o.error.abs() * 100.0).max(FLOOR);
+    let (mut t_lo, mut t_hi, mut e_hi) = (f64::INFINITY, 0.0f64, FLOOR * 10.0);
+    for (_, o) in runs {
+        t_lo = t_lo.min(o.wall_seconds);
+        t_hi = t_hi.max(o.wall_seconds);
+        e_hi = e_hi.max(pct(o));
+    }
+    if runs.is_empty() {
+        (t_lo, t_hi) = (0.01, 1.0);
+    }
+    let x = (t_lo / 2.0).max(1e-4)..(t_hi * 2.0);
+    let y = FLOOR / 2.0..e_hi * 3.0;
+    let draw = || -> Result<(), Box<dyn std::error::Error>> {
+        let root = BitMapBackend::new(file, (1200, 800)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let mut chart = ChartBuilder::on(&root)
+            .margin(20)
+            .caption("What accuracy costs in time", ("sans-serif", 30))
+            .x_label_area_size(60)
+            .y_label_area_size(90)
+            .build_cartesian_2d(x.log_scale(), y.log_scale())?;
+        chart
+            .configure_mesh()
+            .x_desc("wall time per run [s] (release build)")
+            .y_desc("|error| against the known answer [%]")
+            .x_label_formatter(&|v| format!("{v:.3}"))
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .label_style(("sans-serif", 18))
+            .axis_desc_style(("sans-serif", 20))
+            .draw()?;
+        for p in Problem::ALL {
+            let c = colour(p);
+            let pts: Vec<(f64, f64)> = runs
+                .iter()
+                .filter(|(case, _)| case.problem == p)
+                .map(|(_, o)| (o.wall_seconds, pct(o)))
+                .collect();
+            if pts.is_empty() {
+                continue;
+            }
+            chart
+                .draw_series(pts.iter().map(|&pt| Circle::new(pt, 6, c.filled())))?
+                .label(p.title())
+                .legend(move |(x, y)| Circle::new((x + 10, y), 6, c.filled()));
+        }
+        let defaults: Vec<(f64, f64)> = runs
+            .iter()
+            .filter(|(case, _)| case.settings == Settings::DEFAULT)
+            .map(|(_, o)| (o.wall_seconds, pct(o)))
+            .collect();
+        chart
+            .draw_series(
+                defaults
+                    .iter()
+                    .map(|&pt| Circle::new(pt, 11, BLACK.stroke_width(2))),
+            )?
+            .label("engine defaults")
+            .legend(|(x, y)| Circle::new((x + 10, y), 8, BLACK.stroke_width(2)));
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(("sans-serif", 18))
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()?;
+        root.present()?;
+        Ok(())
+    };
+    draw()
+        .map_err(|e| anyhow::anyhow!("{e}"))
+        .with_context(|| format!("cannot draw {}", file.display()))
+}
