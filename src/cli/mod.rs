@@ -7,7 +7,9 @@ use clap::{Parser, Subcommand};
 
 pub mod bench;
 mod inspect;
+mod plot;
 pub mod run;
+pub mod study;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -26,6 +28,11 @@ pub enum Command {
     Run(run::RunArgs),
     /// Measure engine throughput (spring updates per second).
     Bench(bench::BenchArgs),
+    /// Studies over modelling choices; `accuracy`: error against wall time.
+    Study {
+        #[command(subcommand)]
+        what: study::StudyCommand,
+    },
     /// Print what a recording holds: model, frames, events and the run's summary.
     Inspect {
         /// The recording (.h5) to inspect.
@@ -38,5 +45,6 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Run(args) => run::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Inspect { file } => inspect::run(&file),
+        Command::Study { what } => study::run(what),
     }
 }
