@@ -3,33 +3,17 @@
 
 use std::path::Path;
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use plotters::prelude::*;
-use plotters::style::{FontStyle, register_font};
 
 use engine::study::{Case, Outcome, Problem, Settings};
-
-/// Font for the plot's text; `RUBBLE_FONT` overrides it. `scripts/setup.sh`
-/// installs it (Debian `fonts-dejavu-core`).
-pub const DEFAULT_FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
 /// A registered font, proof that the plot can draw text.
 pub struct Font(());
 
-/// Reads and registers the plot's font, or says how to get one.
+/// Registers the plots' font, or says how to get one.
 pub fn load_font() -> anyhow::Result<Font> {
-    let path = std::env::var("RUBBLE_FONT").unwrap_or_else(|_| DEFAULT_FONT.to_string());
-    let bytes = std::fs::read(&path).map_err(|e| {
-        anyhow::anyhow!(
-            "the plot needs a TrueType font and {path} cannot be read ({e}); install \
-             fonts-dejavu-core (scripts/setup.sh does) or point RUBBLE_FONT at a .ttf file"
-        )
-    })?;
-    // Registered fonts live for the whole process.
-    let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-    if register_font("sans-serif", FontStyle::Normal, bytes).is_err() {
-        bail!("{path} is not a font that can be read (expected TrueType/OpenType)");
-    }
+    engine::metrics::map::register_font().map_err(|e| anyhow::anyhow!(e))?;
     Ok(Font(()))
 }
 
