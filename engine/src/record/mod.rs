@@ -1,8 +1,10 @@
 //! What a run produces, independent of where it goes: frames, events, the static
 //! model description, and the summary. The HDF5 recorder and reader live here too.
 
+pub mod control;
 pub mod frame;
 pub mod sink;
 
+pub use control::LiveCommand;
 pub use frame::*;
 pub use sink::{ChannelSink, FrameSink, LiveMessage, SinkError};

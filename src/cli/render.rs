@@ -1,0 +1,89 @@
+//! `rubble render`: off-screen images of a recording, one instant or a series.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{bail, Context};
+use clap::Args;
+use viewer::camera::CameraSpec;
+use viewer::{ColourMode, RenderOptions};
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// Recording to draw (`rubble run` output, .h5).
+    #[arg(required_unless_present = "bench")]
+    pub file: Option<PathBuf>,
+    /// Instant to draw [s]; defaults to the last frame.
+    #[arg(long, conflicts_with = "every")]
+    pub time: Option<f64>,
+    /// PNG to write for a single instant.
+    #[arg(long, default_value = "snap.png")]
+    pub out: PathBuf,
+    /// Draw a series, one image every DT seconds of the recording.
+    #[arg(long, value_name = "DT", requires = "out_dir")]
+    pub every: Option<f64>,
+    /// Folder for the series' images (frame_00000.png, ...).
+    #[arg(long, value_name = "DIR")]
+    pub out_dir: Option<PathBuf>,
+    /// With --every: also write an animated DIR/series.gif.
+    #[arg(long, requires = "every")]
+    pub gif: bool,
+    #[arg(long, default_value_t = 1280)]
+    pub width: u32,
+    #[arg(long, default_value_t = 720)]
+    pub height: u32,
+    /// iso, front, side, top, or "eye=x,y,z;target=x,y,z".
+    #[arg(long, default_value = "iso")]
+    pub camera: CameraSpec,
+    /// damage, kind, storey or speed.
+    #[arg(long, default_value = "damage")]
+    pub colour: ColourMode,
+    /// Do not outline block faces.
+    #[arg(long)]
+    pub no_edges: bool,
+    /// Time off-screen frames of a synthetic building instead (no FILE needed).
+    #[arg(long)]
+    pub bench: bool,
+    /// With --bench: number of blocks.
+    #[arg(long, default_value_t = 10_000)]
+    pub blocks: usize,
+}
+
+pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
+    let options = RenderOptions {
+        width: args.width,
+        height: args.height,
+        camera: args.camera,
+        colour: args.colour,
+        edges: !args.no_edges,
+    };
+    if args.bench {
+        let r = viewer::offscreen::bench(args.blocks, args.width, args.height, 5)?;
+        println!(
+            "{} blocks at {}x{} on {}: {:.3} s per frame (mean of {})",
+            r.blocks, r.width, r.height, r.adapter, r.seconds_per_frame, r.frames
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let Some(file) = args.file else {
+        bail!("a recording file is required");
+    };
+    let mut store = viewer::store::open_recording(&file, false)
+        .with_context(|| format!("opening {}", file.display()))?;
+    if let Some(every) = args.every {
+        let dir = args.out_dir.expect("clap requires --out-dir with --every");
+        let written = viewer::offscreen::render_series(&mut store, every, &dir, args.gif, &options)?;
+        println!("wrote {} files to {}", written.len(), dir.display());
+    } else {
+        let time = match args.time {
+            Some(t) => t,
+            None => store
+                .time_range()
+                .map(|r| r.1)
+                .context("the recording holds no frames")?,
+        };
+        viewer::offscreen::render_png(&mut store, time, &args.out, &options)?;
+        println!("wrote {} (t = {time} s)", args.out.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
