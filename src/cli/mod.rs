@@ -1,14 +1,23 @@
 //! Command-line interface: one module per subcommand.
 
+mod inspect;
+
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+pub mod bench;
+pub mod run;
 mod render;
 mod view;
 
 #[derive(Parser, Debug)]
-#[command(name = "rubble", version, about = "Collapse simulation of RC frames (DEM)")]
+#[command(
+    name = "rubble",
+    version,
+    about = "Collapse simulation of RC frames (DEM)"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -16,6 +25,15 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// Simulate a scene to an HDF5 recording.
+    Run(run::RunArgs),
+    /// Measure engine throughput (spring updates per second).
+    Bench(bench::BenchArgs),
+    /// Print what a recording holds: model, frames, events and the run's summary.
+    Inspect {
+        /// The recording (.h5) to inspect.
+        file: PathBuf,
+    },
     /// Show a recording in a window (or a scene, simulated live).
     View(view::ViewArgs),
     /// Draw a recording off-screen to PNG (one instant or a series, optionally a GIF).
@@ -24,6 +42,9 @@ pub enum Command {
 
 pub fn dispatch(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
+        Command::Run(args) => run::run(args),
+        Command::Bench(args) => bench::run(args),
+        Command::Inspect { file } => inspect::run(&file),
         Command::View(args) => view::run(args),
         Command::Render(args) => render::run(args),
     }

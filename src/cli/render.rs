@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::{bail, Context};
+use anyhow::{Context, bail};
 use clap::Args;
 use viewer::camera::CameraSpec;
 use viewer::{ColourMode, RenderOptions};
@@ -72,7 +72,8 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
         .with_context(|| format!("opening {}", file.display()))?;
     if let Some(every) = args.every {
         let dir = args.out_dir.expect("clap requires --out-dir with --every");
-        let written = viewer::offscreen::render_series(&mut store, every, &dir, args.gif, &options)?;
+        let written =
+            viewer::offscreen::render_series(&mut store, every, &dir, args.gif, &options)?;
         println!("wrote {} files to {}", written.len(), dir.display());
     } else {
         let time = match args.time {

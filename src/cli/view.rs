@@ -3,9 +3,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::{bail, Context};
+use anyhow::{Context, bail};
 use clap::Args;
-use viewer::app::{run_replay, WindowOptions};
+use viewer::app::{WindowOptions, run_replay};
 
 #[derive(Args, Debug)]
 pub struct ViewArgs {
@@ -32,7 +32,8 @@ pub fn run(args: ViewArgs) -> anyhow::Result<ExitCode> {
     let Some(file) = args.file else {
         let header = viewer::synthetic::building(3, 4, 2);
         let frames = viewer::synthetic::collapse(&header, 40, 2.0);
-        let store = viewer::FrameStore::new(Box::new(viewer::store::MemorySource::new(header, frames)));
+        let store =
+            viewer::FrameStore::new(Box::new(viewer::store::MemorySource::new(header, frames)));
         options.title = "rubble — demo".into();
         run_replay(store, options)?;
         return Ok(ExitCode::SUCCESS);

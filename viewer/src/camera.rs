@@ -178,7 +178,10 @@ impl Camera {
         Camera {
             target,
             yaw: d.y.atan2(d.x),
-            pitch: (d.z / distance).clamp(-1.0, 1.0).asin().clamp(-MAX_PITCH, MAX_PITCH),
+            pitch: (d.z / distance)
+                .clamp(-1.0, 1.0)
+                .asin()
+                .clamp(-MAX_PITCH, MAX_PITCH),
             distance,
             fov_y: Self::FOV_Y,
         }
@@ -282,9 +285,17 @@ mod tests {
         let b = bounds();
         for v in NamedView::ALL {
             let cam = Camera::named(v, &b, 16.0 / 9.0);
-            for corner in [b.min, b.max, Vec3::new(10.0, 0.0, 9.0), Vec3::new(0.0, 6.0, 0.0)] {
+            for corner in [
+                b.min,
+                b.max,
+                Vec3::new(10.0, 0.0, 9.0),
+                Vec3::new(0.0, 6.0, 0.0),
+            ] {
                 let (x, y) = cam.project(corner, 1600.0, 900.0).unwrap();
-                assert!((0.0..=1600.0).contains(&x) && (0.0..=900.0).contains(&y), "{v:?}");
+                assert!(
+                    (0.0..=1600.0).contains(&x) && (0.0..=900.0).contains(&y),
+                    "{v:?}"
+                );
             }
         }
     }
@@ -298,7 +309,9 @@ mod tests {
         assert!(top.eye().z > b.max.z);
         // Top view: +x to the right of the image.
         let (x0, _) = top.project(Vec3::new(0.0, 3.0, 0.0), 100.0, 100.0).unwrap();
-        let (x1, _) = top.project(Vec3::new(10.0, 3.0, 0.0), 100.0, 100.0).unwrap();
+        let (x1, _) = top
+            .project(Vec3::new(10.0, 3.0, 0.0), 100.0, 100.0)
+            .unwrap();
         assert!(x1 > x0);
     }
 
@@ -320,7 +333,10 @@ mod tests {
         assert!("eye=1,2;target=0,0,0".parse::<CameraSpec>().is_err());
         assert!("eye=1,1,1;target=1,1,1".parse::<CameraSpec>().is_err());
         assert!("diagonal".parse::<CameraSpec>().is_err());
-        assert_eq!("top".parse::<CameraSpec>(), Ok(CameraSpec::Named(NamedView::Top)));
+        assert_eq!(
+            "top".parse::<CameraSpec>(),
+            Ok(CameraSpec::Named(NamedView::Top))
+        );
     }
 
     #[test]

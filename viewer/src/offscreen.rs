@@ -93,7 +93,10 @@ impl OffscreenRenderer {
 
     /// The camera `options` describe, framing the whole recording (standing frame and
     /// debris field) so a series does not jump.
-    pub fn camera_for(store: &mut FrameStore, options: &RenderOptions) -> Result<Camera, StoreError> {
+    pub fn camera_for(
+        store: &mut FrameStore,
+        options: &RenderOptions,
+    ) -> Result<Camera, StoreError> {
         let bounds = recording_bounds(store)?;
         let aspect = options.width as f32 / options.height as f32;
         Ok(Camera::from_spec(options.camera, &bounds, aspect))
@@ -193,8 +196,15 @@ pub fn read_png(path: &Path) -> Result<Image, OffscreenError> {
     })?;
     let decoder = png::Decoder::new(std::io::BufReader::new(file));
     let mut reader = decoder.read_info().map_err(|e| bad(e.to_string()))?;
-    let mut buf = vec![0; reader.output_buffer_size().ok_or_else(|| bad("too large".into()))?];
-    let info = reader.next_frame(&mut buf).map_err(|e| bad(e.to_string()))?;
+    let mut buf = vec![
+        0;
+        reader
+            .output_buffer_size()
+            .ok_or_else(|| bad("too large".into()))?
+    ];
+    let info = reader
+        .next_frame(&mut buf)
+        .map_err(|e| bad(e.to_string()))?;
     let pixels = match (info.color_type, info.bit_depth) {
         (png::ColorType::Rgba, png::BitDepth::Eight) => buf[..info.buffer_size()].to_vec(),
         (png::ColorType::Rgb, png::BitDepth::Eight) => buf[..info.buffer_size()]
@@ -262,7 +272,10 @@ pub fn render_series(
     let mut written = Vec::new();
     let mut gif_writer = if gif {
         let path = out_dir.join("series.gif");
-        Some((GifWriter::new(&path, options.width, options.height, every)?, path))
+        Some((
+            GifWriter::new(&path, options.width, options.height, every)?,
+            path,
+        ))
     } else {
         None
     };
@@ -305,7 +318,8 @@ impl GifWriter {
                 message: "GIF images are at most 65535 pixels high".into(),
             })?,
         );
-        let mut encoder = gif::Encoder::new(BufWriter::new(create(path)?), w, h, &[]).map_err(encode)?;
+        let mut encoder =
+            gif::Encoder::new(BufWriter::new(create(path)?), w, h, &[]).map_err(encode)?;
         encoder.set_repeat(gif::Repeat::Infinite).map_err(encode)?;
         // Real time when the interval allows; at least 4 cs (players clamp lower).
         let delay = ((every * 100.0).round() as u16).clamp(4, 500);
@@ -337,7 +351,10 @@ mod tests {
     #[test]
     fn series_covers_the_range_and_ends_on_the_last_frame() {
         assert_eq!(series_times((0.0, 1.0), 0.5).unwrap(), vec![0.0, 0.5, 1.0]);
-        assert_eq!(series_times((0.0, 1.0), 0.4).unwrap(), vec![0.0, 0.4, 0.8, 1.0]);
+        assert_eq!(
+            series_times((0.0, 1.0), 0.4).unwrap(),
+            vec![0.0, 0.4, 0.8, 1.0]
+        );
         assert_eq!(series_times((2.0, 2.0), 0.1).unwrap(), vec![2.0]);
         assert!(series_times((0.0, 1.0), 0.0).is_err());
         assert!(series_times((0.0, 1.0), f64::NAN).is_err());
@@ -358,7 +375,12 @@ pub struct BenchReport {
 
 /// Times off-screen frames of a synthetic building of about `blocks` blocks (the
 /// first frame, which compiles shaders, is not counted).
-pub fn bench(blocks: usize, width: u32, height: u32, frames: usize) -> Result<BenchReport, OffscreenError> {
+pub fn bench(
+    blocks: usize,
+    width: u32,
+    height: u32,
+    frames: usize,
+) -> Result<BenchReport, OffscreenError> {
     // 6×6 bays, columns in 4 pieces, slab panels in 4×4: 772 blocks a storey.
     let storeys = (blocks as f64 / 772.0).ceil().max(1.0) as u32;
     let header = crate::synthetic::building(6, storeys, 4);
@@ -375,7 +397,12 @@ pub fn bench(blocks: usize, width: u32, height: u32, frames: usize) -> Result<Be
     let frames = frames.max(1);
     let start = std::time::Instant::now();
     for k in 0..frames {
-        renderer.render_time(&mut store, 0.5 * k as f64 / frames as f64, &camera, &options)?;
+        renderer.render_time(
+            &mut store,
+            0.5 * k as f64 / frames as f64,
+            &camera,
+            &options,
+        )?;
     }
     Ok(BenchReport {
         adapter: renderer.adapter(),

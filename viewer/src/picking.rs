@@ -64,7 +64,10 @@ mod tests {
 
     #[test]
     fn nearest_of_two_boxes_in_line_is_picked() {
-        let boxes = [unit(Vec3::new(5.0, 0.0, 0.0)), unit(Vec3::new(2.0, 0.0, 0.0))];
+        let boxes = [
+            unit(Vec3::new(5.0, 0.0, 0.0)),
+            unit(Vec3::new(2.0, 0.0, 0.0)),
+        ];
         assert_eq!(pick(Vec3::ZERO, Vec3::X, boxes), Some(1));
         assert_eq!(pick(Vec3::ZERO, -Vec3::X, boxes), None);
         assert_eq!(pick(Vec3::new(0.0, 2.0, 0.0), Vec3::X, boxes), None);

@@ -7,7 +7,7 @@ use engine::record::ModelRecord;
 use glam::Vec3;
 
 use crate::camera::Bounds;
-use crate::colour::{block_colours, ColourMode};
+use crate::colour::{ColourMode, block_colours};
 use crate::picking::PickBox;
 use crate::render::{BlockInstance, Ground};
 use crate::store::Snapshot;
@@ -37,7 +37,12 @@ pub fn block_instances(
                 centre: p.map(|v| v as f32),
                 half_extents: b.half_extents.map(|v| v as f32),
                 orientation: q.map(|v| v as f32),
-                colour: [c[0], c[1], c[2], if selected.contains(&i) { 1.0 } else { 0.0 }],
+                colour: [
+                    c[0],
+                    c[1],
+                    c[2],
+                    if selected.contains(&i) { 1.0 } else { 0.0 },
+                ],
             })
         })
         .filter(|inst| inst.centre.iter().all(|v| v.is_finite()))

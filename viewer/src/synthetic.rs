@@ -22,7 +22,11 @@ pub fn building(bays: u32, storeys: u32, pieces: u32) -> RecordingHeader {
         let z0 = (s - 1) as f64 * height;
         for i in 0..=bays {
             for j in 0..=bays {
-                let m = member(MemberKind::Column, format!("column C({i},{j}) storey {s}"), &mut members);
+                let m = member(
+                    MemberKind::Column,
+                    format!("column C({i},{j}) storey {s}"),
+                    &mut members,
+                );
                 let h = (height - 0.3) / pieces as f64;
                 for k in 0..pieces {
                     blocks.push(BlockRecord {
@@ -34,18 +38,18 @@ pub fn building(bays: u32, storeys: u32, pieces: u32) -> RecordingHeader {
                         grid: [i, j],
                         kinematic: false,
                     });
-                    positions.push([
-                        i as f64 * bay,
-                        j as f64 * bay,
-                        z0 + (k as f64 + 0.5) * h,
-                    ]);
+                    positions.push([i as f64 * bay, j as f64 * bay, z0 + (k as f64 + 0.5) * h]);
                 }
             }
         }
         let zf = s as f64 * height - 0.15;
         for i in 0..bays {
             for j in 0..bays {
-                let m = member(MemberKind::Slab, format!("slab S({i},{j}) level {s}"), &mut members);
+                let m = member(
+                    MemberKind::Slab,
+                    format!("slab S({i},{j}) level {s}"),
+                    &mut members,
+                );
                 let w = bay / pieces as f64;
                 for a in 0..pieces {
                     for b in 0..pieces {
@@ -97,7 +101,12 @@ pub fn collapse(header: &RecordingHeader, frames: usize, duration: f64) -> Vec<F
                 time: t,
                 ..Frame::default()
             };
-            for (i, (b, p)) in model.blocks.iter().zip(&model.initial_positions).enumerate() {
+            for (i, (b, p)) in model
+                .blocks
+                .iter()
+                .zip(&model.initial_positions)
+                .enumerate()
+            {
                 let drop = if b.storey >= 1 { 0.5 * g * t * t } else { 0.0 };
                 let floor = b.half_extents[2];
                 let z = (p[2] - drop).max(floor + 0.01 * (i % 7) as f64);
@@ -146,6 +155,10 @@ mod tests {
         assert_eq!(h.model.initial_positions.len(), h.model.blocks.len());
         let frames = collapse(&h, 5, 1.0);
         assert_eq!(frames.len(), 5);
-        assert!(frames.iter().all(|f| f.positions.len() == h.model.blocks.len()));
+        assert!(
+            frames
+                .iter()
+                .all(|f| f.positions.len() == h.model.blocks.len())
+        );
     }
 }

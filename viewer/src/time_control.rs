@@ -116,7 +116,9 @@ impl TimeControl {
             times.get(i).or(times.last())
         } else {
             let i = times.partition_point(|&t| t < self.time - eps);
-            i.checked_sub(1).and_then(|i| times.get(i)).or(times.first())
+            i.checked_sub(1)
+                .and_then(|i| times.get(i))
+                .or(times.first())
         };
         if let Some(&t) = target {
             self.time = t;

@@ -109,13 +109,21 @@ fn blocks_appear_where_their_poses_put_them_in_their_state_colours() {
         let (x, y) = camera.project(top, 240.0, 160.0).unwrap();
         let px = img.pixel(x as u32, y as u32);
         let want = expected_top(DAMAGE_SRGB[state as usize]);
-        assert!(close(px, want, 14.0), "{state:?} at ({x}, {y}): got {px:?}, want {want:?}");
+        assert!(
+            close(px, want, 14.0),
+            "{state:?} at ({x}, {y}): got {px:?}, want {want:?}"
+        );
     }
     // Between the blocks: ground, none of the block colours.
-    let (x, y) = camera.project(Vec3::new(-2.0, 0.0, 0.0), 240.0, 160.0).unwrap();
+    let (x, y) = camera
+        .project(Vec3::new(-2.0, 0.0, 0.0), 240.0, 160.0)
+        .unwrap();
     let px = img.pixel(x as u32, y as u32);
     for c in DAMAGE_SRGB {
-        assert!(!close(px, expected_top(c), 14.0), "ground looks like a block: {px:?}");
+        assert!(
+            !close(px, expected_top(c), 14.0),
+            "ground looks like a block: {px:?}"
+        );
     }
 }
 
@@ -133,15 +141,23 @@ fn rotated_block_covers_its_turned_corners() {
     let a = 30f32.to_radians();
     let corner = Vec3::new(0.85 * (a.cos() - a.sin()), 0.85 * (a.sin() + a.cos()), 2.0);
     let (x, y) = camera.project(corner, 240.0, 160.0).unwrap();
-    assert!(orange(img.pixel(x as u32, y as u32)), "{:?} at {x},{y}", img.pixel(x as u32, y as u32));
-    let (x, y) = camera.project(Vec3::new(0.97, 0.97, 2.0), 240.0, 160.0).unwrap();
+    assert!(
+        orange(img.pixel(x as u32, y as u32)),
+        "{:?} at {x},{y}",
+        img.pixel(x as u32, y as u32)
+    );
+    let (x, y) = camera
+        .project(Vec3::new(0.97, 0.97, 2.0), 240.0, 160.0)
+        .unwrap();
     assert!(!orange(img.pixel(x as u32, y as u32)));
 }
 
 /// Compares with a reference PNG in tests/data; on failure writes `-actual.png` and
 /// `-difference.png` beside a copy in a temporary folder and names them.
 fn check_reference(name: &str, img: &Image) {
-    let reference = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(format!("{name}.png"));
+    let reference = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(format!("{name}.png"));
     if std::env::var_os("RUBBLE_UPDATE_REFERENCES").is_some() {
         offscreen::write_png(&reference, img).unwrap();
         return;
@@ -189,7 +205,11 @@ fn iso_view_matches_the_reference_image() {
     let _g = gpu_lock();
     let (header, frame) = three_blocks();
     let mut store = store_of(header, vec![frame]);
-    let (img, _) = render(&mut store, 0.0, &options(200, 120, CameraSpec::Named(NamedView::Iso)));
+    let (img, _) = render(
+        &mut store,
+        0.0,
+        &options(200, 120, CameraSpec::Named(NamedView::Iso)),
+    );
     check_reference("three_blocks_iso", &img);
 }
 
@@ -212,7 +232,11 @@ fn odd_width_images_are_not_sheared() {
         ..Frame::default()
     };
     let mut store = store_of(header, vec![frame]);
-    let (img, _) = render(&mut store, 0.0, &options(333, 101, CameraSpec::Named(NamedView::Top)));
+    let (img, _) = render(
+        &mut store,
+        0.0,
+        &options(333, 101, CameraSpec::Named(NamedView::Top)),
+    );
     assert_eq!(img.pixels.len(), 333 * 101 * 4);
     let red = |p: [u8; 4]| p[0] > 120 && p[1] < 60 && p[2] < 60;
     // Each row crossing the block has its red run centred on the image's middle
@@ -239,7 +263,11 @@ fn empty_scene_draws_only_ground_and_sky() {
         output_interval: 0.1,
     };
     let mut store = store_of(header, vec![Frame::default()]);
-    let (img, _) = render(&mut store, 0.0, &options(64, 48, CameraSpec::Named(NamedView::Iso)));
+    let (img, _) = render(
+        &mut store,
+        0.0,
+        &options(64, 48, CameraSpec::Named(NamedView::Iso)),
+    );
     for p in img.pixels.chunks(4) {
         let spread = p[..3].iter().max().unwrap() - p[..3].iter().min().unwrap();
         assert!(spread < 40, "a saturated pixel in an empty scene: {p:?}");
@@ -254,11 +282,21 @@ fn one_frame_recording_renders_to_a_png_file() {
     let mut store = store_of(header, vec![frame]);
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("snap.png");
-    offscreen::render_png(&mut store, 0.0, &out, &options(96, 64, CameraSpec::Named(NamedView::Front))).unwrap();
+    offscreen::render_png(
+        &mut store,
+        0.0,
+        &out,
+        &options(96, 64, CameraSpec::Named(NamedView::Front)),
+    )
+    .unwrap();
     let img = offscreen::read_png(&out).unwrap();
     assert_eq!((img.width, img.height), (96, 64));
     // The crushed block is red somewhere in the picture.
-    assert!(img.pixels.chunks(4).any(|p| p[0] > 120 && p[1] < 50 && p[2] < 50));
+    assert!(
+        img.pixels
+            .chunks(4)
+            .any(|p| p[0] > 120 && p[1] < 50 && p[2] < 50)
+    );
 }
 
 #[test]
@@ -268,12 +306,21 @@ fn series_writes_pngs_and_a_gif() {
     let frames = viewer::synthetic::collapse(&header, 4, 0.6);
     let mut store = store_of(header, frames);
     let dir = tempfile::tempdir().unwrap();
-    let written =
-        offscreen::render_series(&mut store, 0.25, dir.path(), true, &options(80, 60, CameraSpec::Named(NamedView::Iso)))
-            .unwrap();
+    let written = offscreen::render_series(
+        &mut store,
+        0.25,
+        dir.path(),
+        true,
+        &options(80, 60, CameraSpec::Named(NamedView::Iso)),
+    )
+    .unwrap();
     // 0, 0.25, 0.5 and the last frame at 0.6, plus the GIF.
     assert_eq!(written.len(), 5);
-    assert!(written.iter().all(|p| std::fs::metadata(p).unwrap().len() > 0));
+    assert!(
+        written
+            .iter()
+            .all(|p| std::fs::metadata(p).unwrap().len() > 0)
+    );
     assert!(written.last().unwrap().ends_with("series.gif"));
 }
 
@@ -285,8 +332,15 @@ fn bad_requests_are_errors_not_panics() {
     let dir = tempfile::tempdir().unwrap();
     let o = options(32, 32, CameraSpec::Named(NamedView::Iso));
     let err = offscreen::render_png(&mut store, 5.0, &dir.path().join("a.png"), &o).unwrap_err();
-    assert!(matches!(err, OffscreenError::Store(StoreError::TimeOutOfRange { .. })), "{err}");
-    let err = offscreen::render_png(&mut store, 0.0, Path::new("/nonexistent-dir/a.png"), &o).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            OffscreenError::Store(StoreError::TimeOutOfRange { .. })
+        ),
+        "{err}"
+    );
+    let err = offscreen::render_png(&mut store, 0.0, Path::new("/nonexistent-dir/a.png"), &o)
+        .unwrap_err();
     assert!(matches!(err, OffscreenError::Io { .. }), "{err}");
     assert!(err.to_string().contains("/nonexistent-dir/a.png"));
     let err = OffscreenRenderer::new(0, 10).err().unwrap();

@@ -45,10 +45,18 @@ pub enum SpringKind {
 }
 
 impl SpringKind {
+    pub const ALL: [SpringKind; 3] = [Self::ConcreteShell, Self::ConcreteCore, Self::Steel];
+
     pub fn from_u8(v: u8) -> Option<Self> {
-        [Self::ConcreteShell, Self::ConcreteCore, Self::Steel]
-            .get(v as usize)
-            .copied()
+        Self::ALL.get(v as usize).copied()
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SpringKind::ConcreteShell => "concrete shell",
+            SpringKind::ConcreteCore => "concrete core",
+            SpringKind::Steel => "steel",
+        }
     }
 }
 
@@ -65,16 +73,16 @@ pub enum SpringState {
 }
 
 impl SpringState {
+    pub const ALL: [SpringState; 5] = [
+        Self::Elastic,
+        Self::Cracked,
+        Self::Yielded,
+        Self::Crushed,
+        Self::Fractured,
+    ];
+
     pub fn from_u8(v: u8) -> Option<Self> {
-        [
-            Self::Elastic,
-            Self::Cracked,
-            Self::Yielded,
-            Self::Crushed,
-            Self::Fractured,
-        ]
-        .get(v as usize)
-        .copied()
+        Self::ALL.get(v as usize).copied()
     }
 
     /// Crushed and fractured springs are removed from the model for good.
@@ -104,19 +112,22 @@ pub enum BlockState {
     Yielded = 2,
     Broken = 3,
     FreeDebris = 4,
+    /// Destroyed by a blast (`remove`): no longer part of the model; not drawn.
+    Removed = 5,
 }
 
 impl BlockState {
+    pub const ALL: [BlockState; 6] = [
+        Self::Intact,
+        Self::Cracked,
+        Self::Yielded,
+        Self::Broken,
+        Self::FreeDebris,
+        Self::Removed,
+    ];
+
     pub fn from_u8(v: u8) -> Option<Self> {
-        [
-            Self::Intact,
-            Self::Cracked,
-            Self::Yielded,
-            Self::Broken,
-            Self::FreeDebris,
-        ]
-        .get(v as usize)
-        .copied()
+        Self::ALL.get(v as usize).copied()
     }
 
     pub fn name(self) -> &'static str {
@@ -126,6 +137,7 @@ impl BlockState {
             BlockState::Yielded => "yielded",
             BlockState::Broken => "crushed/fractured",
             BlockState::FreeDebris => "free debris",
+            BlockState::Removed => "removed",
         }
     }
 }
@@ -254,8 +266,7 @@ impl Energies {
 
     /// Total that must stay constant; its drift is the balance error.
     pub fn balance(&self) -> f64 {
-        self.kinetic + self.potential + self.bond_work + self.damping + self.impact
-            + self.friction
+        self.kinetic + self.potential + self.bond_work + self.damping + self.impact + self.friction
             - self.input_work
     }
 }
@@ -307,17 +318,17 @@ pub enum EventCause {
 }
 
 impl EventCause {
+    pub const ALL: [EventCause; 6] = [
+        Self::Cracked,
+        Self::Yielded,
+        Self::Crushed,
+        Self::Fractured,
+        Self::Separated,
+        Self::Removed,
+    ];
+
     pub fn from_u8(v: u8) -> Option<Self> {
-        [
-            Self::Cracked,
-            Self::Yielded,
-            Self::Crushed,
-            Self::Fractured,
-            Self::Separated,
-            Self::Removed,
-        ]
-        .get(v as usize)
-        .copied()
+        Self::ALL.get(v as usize).copied()
     }
 
     pub fn name(self) -> &'static str {
@@ -355,9 +366,13 @@ pub struct StageTiming {
 pub enum RunStatus {
     Completed,
     /// Stopped by the user (Ctrl-C) at the given time.
-    Interrupted { time: f64 },
+    Interrupted {
+        time: f64,
+    },
     /// The state went non-finite; the message names block, time and stage.
-    NonFinite { message: String },
+    NonFinite {
+        message: String,
+    },
 }
 
 impl RunStatus {

@@ -3,8 +3,16 @@
 
 pub mod control;
 pub mod frame;
+pub mod layout;
+pub mod reader;
 pub mod sink;
+pub mod writer;
+
+#[cfg(test)]
+mod tests;
 
 pub use control::LiveCommand;
 pub use frame::*;
+pub use reader::{Recording, RecordingError};
 pub use sink::{ChannelSink, FrameSink, LiveMessage, SinkError};
+pub use writer::Recorder;

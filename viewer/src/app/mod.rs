@@ -11,7 +11,7 @@ use std::time::Duration;
 use crossbeam_channel::{Receiver, Sender};
 use engine::record::{LiveCommand, LiveMessage};
 
-pub use selection::{block_info, column_blocks, member_blocks, storey_columns, BlockInfo};
+pub use selection::{BlockInfo, block_info, column_blocks, member_blocks, storey_columns};
 pub use state::ViewerState;
 
 use crate::render::RenderError;

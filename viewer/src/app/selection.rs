@@ -66,7 +66,12 @@ pub struct InterfaceInfo {
     pub springs: [u32; 5],
 }
 
-pub fn block_info(model: &ModelRecord, frame: &Frame, velocities: &[[f64; 3]], block: usize) -> Option<BlockInfo> {
+pub fn block_info(
+    model: &ModelRecord,
+    frame: &Frame,
+    velocities: &[[f64; 3]],
+    block: usize,
+) -> Option<BlockInfo> {
     let b = model.blocks.get(block)?;
     let member = model
         .members
@@ -91,7 +96,11 @@ pub fn block_info(model: &ModelRecord, frame: &Frame, velocities: &[[f64; 3]], b
             }
             InterfaceInfo {
                 interface: k,
-                neighbour: if f.block_a as usize == block { f.block_b } else { f.block_a } as usize,
+                neighbour: if f.block_a as usize == block {
+                    f.block_b
+                } else {
+                    f.block_a
+                } as usize,
                 springs,
             }
         })

@@ -146,8 +146,8 @@ impl ViewerState {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::store::tests::{frame, header};
     use crate::store::MemorySource;
+    use crate::store::tests::{frame, header};
 
     fn state(control: Option<Sender<LiveCommand>>) -> ViewerState {
         let frames = vec![
@@ -177,7 +177,10 @@ mod tests {
         assert!(s.time.is_following());
         s.selected.extend([1, 0]);
         s.remove_selected();
-        assert_eq!(rx.try_recv().unwrap(), LiveCommand::RemoveBlocks(vec![0, 1]));
+        assert_eq!(
+            rx.try_recv().unwrap(),
+            LiveCommand::RemoveBlocks(vec![0, 1])
+        );
         assert!(s.selected.is_empty());
         s.pause_simulation();
         s.resume_simulation();

@@ -6,7 +6,7 @@ use egui::{Color32, Pos2, Rect, Sense, Stroke, Ui};
 use super::selection::{block_info, column_blocks, member_blocks, storey_columns};
 use super::state::ViewerState;
 use crate::camera::NamedView;
-use crate::colour::{legend, ColourMode};
+use crate::colour::{ColourMode, legend};
 use crate::time_control::SPEEDS;
 
 /// Draws all panels and returns the viewport rectangle (in points) left for 3-D.
@@ -143,14 +143,19 @@ fn live_controls(ui: &mut Ui, state: &mut ViewerState) {
         }
     });
     let model = &state.store.header().model;
-    if let Some(b) = state.picked.and_then(|i| model.blocks.get(i).map(|b| (i, b.clone()))) {
+    if let Some(b) = state
+        .picked
+        .and_then(|i| model.blocks.get(i).map(|b| (i, b.clone())))
+    {
         let (i, block) = b;
         ui.horizontal(|ui| {
             if ui.button("select member").clicked() {
                 state.selected.extend(member_blocks(model, i));
             }
             if ui.button("select column").clicked() {
-                state.selected.extend(column_blocks(model, block.grid, None));
+                state
+                    .selected
+                    .extend(column_blocks(model, block.grid, None));
             }
         });
         ui.horizontal(|ui| {
@@ -159,7 +164,10 @@ fn live_controls(ui: &mut Ui, state: &mut ViewerState) {
                     .selected
                     .extend(column_blocks(model, block.grid, Some(block.storey)));
             }
-            if ui.button(format!("storey {} columns", block.storey)).clicked() {
+            if ui
+                .button(format!("storey {} columns", block.storey))
+                .clicked()
+            {
                 state.selected.extend(storey_columns(model, block.storey));
             }
         });
@@ -187,7 +195,11 @@ fn timeline(ui: &mut Ui, state: &mut ViewerState) {
         if ui.button("⏮").on_hover_text("previous frame").clicked() {
             state.time.step(&times, false);
         }
-        let label = if state.time.is_playing() { "⏸" } else { "▶" };
+        let label = if state.time.is_playing() {
+            "⏸"
+        } else {
+            "▶"
+        };
         if ui.button(label).on_hover_text("play / pause").clicked() {
             state.time.toggle_play();
         }
@@ -248,7 +260,9 @@ fn energy_plot(ui: &mut Ui, state: &mut ViewerState) {
     type Series = (&'static str, Color32, fn(&engine::record::Energies) -> f64);
     let series: [Series; 6] = [
         ("kinetic", Color32::from_rgb(90, 170, 255), |e| e.kinetic),
-        ("potential", Color32::from_rgb(120, 220, 120), |e| e.potential),
+        ("potential", Color32::from_rgb(120, 220, 120), |e| {
+            e.potential
+        }),
         ("strain", Color32::from_rgb(240, 200, 60), |e| e.strain),
         ("damage", Color32::from_rgb(240, 90, 60), |e| e.damage()),
         ("impact", Color32::from_rgb(200, 120, 230), |e| e.impact),
@@ -305,7 +319,10 @@ fn energy_plot(ui: &mut Ui, state: &mut ViewerState) {
     );
     let cursor = to_screen(state.time.time(), lo).x;
     painter.line_segment(
-        [Pos2::new(cursor, rect.top()), Pos2::new(cursor, rect.bottom())],
+        [
+            Pos2::new(cursor, rect.top()),
+            Pos2::new(cursor, rect.bottom()),
+        ],
         Stroke::new(1.5, Color32::WHITE),
     );
     if let Some(p) = response.interact_pointer_pos() {

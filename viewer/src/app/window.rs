@@ -9,8 +9,8 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowId};
 
 use super::state::ViewerState;
-use super::{ui, AppError};
-use crate::render::{Gpu, RenderError, SceneRenderer, View, BACKGROUND, DEPTH_FORMAT};
+use super::{AppError, ui};
+use crate::render::{BACKGROUND, DEPTH_FORMAT, Gpu, RenderError, SceneRenderer, View};
 use crate::scene;
 
 /// The GPU side of an open window.
@@ -76,7 +76,11 @@ fn depth_view(device: &wgpu::Device, width: u32, height: u32) -> wgpu::TextureVi
 }
 
 impl Surface {
-    fn open(event_loop: &ActiveEventLoop, title: &str, egui: &egui::Context) -> Result<Surface, AppError> {
+    fn open(
+        event_loop: &ActiveEventLoop,
+        title: &str,
+        egui: &egui::Context,
+    ) -> Result<Surface, AppError> {
         let attributes = Window::default_attributes()
             .with_title(title)
             .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 800.0));
@@ -85,9 +89,10 @@ impl Surface {
                 .create_window(attributes)
                 .map_err(|e| AppError::Window(e.to_string()))?,
         );
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
-            Box::new(event_loop.owned_display_handle()),
-        ));
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
+                Box::new(event_loop.owned_display_handle()),
+            ));
         let surface = instance
             .create_surface(window.clone())
             .map_err(|e| RenderError::Surface(e.to_string()))?;
@@ -185,7 +190,8 @@ impl App {
             .prepare(&s.gpu.device, &s.gpu.queue, &view, &instances);
 
         let frame = match s.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(f) | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
+            wgpu::CurrentSurfaceTexture::Success(f)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
                 s.surface.configure(&s.gpu.device, &s.config);
                 // Textures of this pass must still reach the renderer.
@@ -213,7 +219,9 @@ impl App {
         let mut encoder = s
             .gpu
             .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("window") });
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("window"),
+            });
         let extra = s.egui_renderer.update_buffers(
             &s.gpu.device,
             &s.gpu.queue,

@@ -31,7 +31,8 @@ impl Gpu {
     /// A device for off-screen work: any adapter, a software one if that is all there
     /// is (`WGPU_BACKEND` narrows the choice, e.g. `vulkan` or `gl`).
     pub fn headless() -> Result<Gpu, RenderError> {
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
         let adapter = Self::pick_adapter(&instance, None)?;
         Self::open(instance, adapter)
     }

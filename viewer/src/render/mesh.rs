@@ -42,7 +42,10 @@ mod tests {
         let (v, idx) = cube();
         assert_eq!((v.len(), idx.len()), (24, 36));
         for tri in idx.chunks(3) {
-            let p: Vec<glam::Vec3> = tri.iter().map(|&i| glam::Vec3::from_array(v[i as usize].corner)).collect();
+            let p: Vec<glam::Vec3> = tri
+                .iter()
+                .map(|&i| glam::Vec3::from_array(v[i as usize].corner))
+                .collect();
             let n = (p[1] - p[0]).cross(p[2] - p[0]);
             let face = glam::Vec3::from_array(v[tri[0] as usize].normal);
             assert!(n.dot(face) > 0.0);

@@ -3,8 +3,8 @@
 
 use wgpu::util::DeviceExt;
 
-use super::mesh::{cube, CubeVertex};
 use super::DEPTH_FORMAT;
+use super::mesh::{CubeVertex, cube};
 
 /// Per-block data on the GPU (56 bytes).
 #[repr(C)]
@@ -247,12 +247,7 @@ impl SceneRenderer {
                 ground.height,
                 ground.half_extent,
             ],
-            options: [
-                if view.edges { 1.0 } else { 0.0 },
-                ground.spacing,
-                0.0,
-                0.0,
-            ],
+            options: [if view.edges { 1.0 } else { 0.0 }, ground.spacing, 0.0, 0.0],
         };
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
     }

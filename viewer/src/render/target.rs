@@ -2,7 +2,7 @@
 //! `render_to_texture` example: rows are copied padded to
 //! `COPY_BYTES_PER_ROW_ALIGNMENT` (256 bytes) and the padding is stripped after.
 
-use super::{Gpu, RenderError, SceneRenderer, BACKGROUND, DEPTH_FORMAT};
+use super::{BACKGROUND, DEPTH_FORMAT, Gpu, RenderError, SceneRenderer};
 
 /// Colour format of off-screen images: what PNG wants, sRGB-encoded by the GPU.
 pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -147,10 +147,9 @@ impl OffscreenTarget {
         gpu.queue.submit([encoder.finish()]);
 
         let (tx, rx) = std::sync::mpsc::channel();
-        self.readback
-            .map_async(wgpu::MapMode::Read, .., move |r| {
-                let _ = tx.send(r);
-            });
+        self.readback.map_async(wgpu::MapMode::Read, .., move |r| {
+            let _ = tx.send(r);
+        });
         gpu.device
             .poll(wgpu::PollType::wait_indefinitely())
             .map_err(|e| RenderError::Readback(e.to_string()))?;

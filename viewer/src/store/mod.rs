@@ -15,10 +15,10 @@ use std::sync::Arc;
 use engine::record::{Energies, Event, Frame, RecordingHeader, RunSummary};
 
 pub use cache::FrameCache;
-pub use interpolate::{bracket, interpolate_poses, Bracket};
+pub use interpolate::{Bracket, bracket, interpolate_poses};
 pub use live::LiveSource;
 pub use memory::MemorySource;
-pub use recording::open_recording;
+pub use recording::{RecordingSource, open_recording};
 
 /// Why the store could not produce a state.
 #[derive(Debug, thiserror::Error)]
@@ -37,6 +37,8 @@ pub enum StoreError {
     },
     #[error("the live engine stopped before sending its model")]
     NoHeader,
+    #[error(transparent)]
+    Recording(#[from] engine::record::RecordingError),
     #[error("{0}")]
     Source(String),
 }
@@ -296,6 +298,9 @@ pub(crate) mod tests {
             header(2),
             vec![frame(0.0, vec![[0.0; 3]])],
         )));
-        assert!(matches!(s.snapshot(0.0), Err(StoreError::BlockCount { .. })));
+        assert!(matches!(
+            s.snapshot(0.0),
+            Err(StoreError::BlockCount { .. })
+        ));
     }
 }
