@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # The main job from a fresh machine: install what is missing, build, simulate a
-# bundled scene to a recording and render a picture of it.
+# bundled scene to a recording, and render pictures of it (no GPU needed).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-scene="${1:-models/frame-3storey-bcj.toml}"
+scene="${1:-models/frame-3storey-column-removal.toml}"
 stem="$(basename "$scene" .toml)"
 cargo build --release --bin rubble
 mkdir -p out
 ./target/release/rubble run "$scene" -o "out/$stem.h5"
-./target/release/rubble inspect "out/$stem.h5"
+./target/release/rubble render "out/$stem.h5" --time 0 --out "out/$stem-start.png"
+./target/release/rubble render "out/$stem.h5" --out "out/$stem.png"
+echo "recording out/$stem.h5; pictures out/$stem-start.png (t = 0), out/$stem.png (end)"

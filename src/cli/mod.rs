@@ -10,6 +10,8 @@ mod inspect;
 mod plot;
 pub mod run;
 pub mod study;
+mod render;
+mod view;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -38,6 +40,10 @@ pub enum Command {
         /// The recording (.h5) to inspect.
         file: PathBuf,
     },
+    /// Show a recording in a window (or a scene, simulated live).
+    View(view::ViewArgs),
+    /// Draw a recording off-screen to PNG (one instant or a series, optionally a GIF).
+    Render(render::RenderArgs),
 }
 
 pub fn dispatch(cli: Cli) -> anyhow::Result<ExitCode> {
@@ -46,5 +52,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Bench(args) => bench::run(args),
         Command::Inspect { file } => inspect::run(&file),
         Command::Study { what } => study::run(what),
+        Command::View(args) => view::run(args),
+        Command::Render(args) => render::run(args),
     }
 }

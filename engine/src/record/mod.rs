@@ -1,6 +1,7 @@
 //! What a run produces, independent of where it goes: frames, events, the static
 //! model description, and the summary. The HDF5 recorder and reader live here too.
 
+pub mod control;
 pub mod frame;
 pub mod layout;
 pub mod reader;
@@ -10,6 +11,7 @@ pub mod writer;
 #[cfg(test)]
 mod tests;
 
+pub use control::LiveCommand;
 pub use frame::*;
 pub use reader::{Recording, RecordingError};
 pub use sink::{ChannelSink, FrameSink, LiveMessage, SinkError};
