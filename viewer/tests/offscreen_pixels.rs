@@ -176,7 +176,8 @@ fn check_reference(name: &str, img: &Image) {
         diff.extend_from_slice(&[v, v, v, 255]);
     }
     let total = (img.width * img.height) as usize;
-    if differing * 200 > total {
+    // Up to 2 % may differ: rasterisers disagree by a pixel along outlines.
+    if differing * 50 > total {
         let dir: PathBuf = std::env::temp_dir().join("rubble-image-tests");
         std::fs::create_dir_all(&dir).unwrap();
         let actual = dir.join(format!("{name}-actual.png"));

@@ -1,0 +1,89 @@
+//! `rubble render` end to end: a recording in, PNG files out, clear errors.
+
+use std::path::Path;
+use std::process::Command;
+
+use engine::record::{FrameSink, Recorder, RunStatus, RunSummary};
+
+fn write_recording(path: &Path) {
+    let header = viewer::synthetic::building(1, 2, 1);
+    let frames = viewer::synthetic::collapse(&header, 4, 0.6);
+    let mut rec: Box<dyn FrameSink> = Box::new(Recorder::create(path, &header).unwrap());
+    for f in frames {
+        rec.frame(f).unwrap();
+    }
+    rec.finish(&RunSummary {
+        status: RunStatus::Completed,
+        steps: 1,
+        wall_seconds: 0.0,
+        time_step: 1e-4,
+        end_time: 0.6,
+        broken_springs: 0,
+        separations: 0,
+        energy_error: 0.0,
+        stages: Vec::new(),
+        metrics: Vec::new(),
+    })
+    .unwrap();
+}
+
+fn rubble(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rubble"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn render_writes_a_snapshot_and_a_series() {
+    let dir = tempfile::tempdir().unwrap();
+    let rec = dir.path().join("run.h5");
+    write_recording(&rec);
+    let rec = rec.to_str().unwrap();
+    let snap = dir.path().join("snap.png");
+    let out = rubble(&[
+        "render", rec, "--time", "0.3", "--out", snap.to_str().unwrap(), "--width", "160",
+        "--height", "90", "--camera", "front", "--colour", "kind",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(std::fs::metadata(&snap).unwrap().len() > 0);
+
+    let series = dir.path().join("series");
+    let out = rubble(&[
+        "render", rec, "--every", "0.3", "--out-dir", series.to_str().unwrap(), "--gif",
+        "--width", "64", "--height", "48",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for f in ["frame_00000.png", "frame_00001.png", "frame_00002.png", "series.gif"] {
+        assert!(series.join(f).exists(), "{f} missing");
+    }
+}
+
+#[test]
+fn render_reports_bad_input_clearly() {
+    let dir = tempfile::tempdir().unwrap();
+    let rec = dir.path().join("run.h5");
+    write_recording(&rec);
+    let rec = rec.to_str().unwrap();
+
+    let out = rubble(&["render", rec, "--time", "9", "--out", "/tmp/never.png"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("outside the recording"), "{err}");
+
+    let out = rubble(&["render", rec, "--out", "/nonexistent-dir/x.png"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent-dir/x.png"));
+
+    let text = dir.path().join("scene.h5");
+    std::fs::write(&text, "[grid]\n").unwrap();
+    let out = rubble(&["render", text.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("not an HDF5 file"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+
+    let out = rubble(&["render", rec, "--camera", "sideways"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("eye=x,y,z"));
+}
