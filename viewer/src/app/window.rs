@@ -161,9 +161,11 @@ impl App {
         let raw_input = s.egui_state.take_egui_input(&s.window);
         let state = &mut self.state;
         let mut viewport = egui::Rect::NOTHING;
-        let output = self.egui.run_ui(raw_input, |ui| {
+        let mut output = self.egui.run_ui(raw_input, |ui| {
             viewport = ui::draw(ui, state);
         });
+        // Every texture update must reach the renderer, drawn or not (egui checks).
+        let mut textures = std::mem::take(&mut output.textures_delta);
         s.egui_state
             .handle_platform_output(&s.window, output.platform_output.clone());
 
@@ -195,11 +197,11 @@ impl App {
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
                 s.surface.configure(&s.gpu.device, &s.config);
                 // Textures of this pass must still reach the renderer.
-                apply_textures(s, &output.textures_delta);
+                apply_textures(s, textures);
                 return Ok(());
             }
             _ => {
-                apply_textures(s, &output.textures_delta);
+                apply_textures(s, textures);
                 return Ok(());
             }
         };
@@ -210,7 +212,7 @@ impl App {
             size_in_pixels: [width, height],
             pixels_per_point: ppp,
         };
-        for (id, deltas) in &output.textures_delta.set {
+        for (id, deltas) in &textures.set {
             for delta in deltas {
                 s.egui_renderer
                     .update_texture(&s.gpu.device, &s.gpu.queue, *id, delta);
@@ -281,9 +283,10 @@ impl App {
             .submit(extra.into_iter().chain([encoder.finish()]));
         s.window.pre_present_notify();
         s.gpu.queue.present(frame);
-        for id in &output.textures_delta.free {
+        for id in &textures.free {
             s.egui_renderer.free_texture(id);
         }
+        textures.clear();
 
         if let Some(n) = self.frames_left.as_mut() {
             *n = n.saturating_sub(1);
@@ -296,7 +299,7 @@ impl App {
 }
 
 /// Applies texture updates of a pass that is not drawn, so none are lost.
-fn apply_textures(s: &mut Surface, delta: &egui::TexturesDelta) {
+fn apply_textures(s: &mut Surface, mut delta: egui::TexturesDelta) {
     for (id, deltas) in &delta.set {
         for d in deltas {
             s.egui_renderer
@@ -306,6 +309,7 @@ fn apply_textures(s: &mut Surface, delta: &egui::TexturesDelta) {
     for id in &delta.free {
         s.egui_renderer.free_texture(id);
     }
+    delta.clear();
 }
 
 impl ApplicationHandler for App {
