@@ -42,19 +42,53 @@ fn render_writes_a_snapshot_and_a_series() {
     let rec = rec.to_str().unwrap();
     let snap = dir.path().join("snap.png");
     let out = rubble(&[
-        "render", rec, "--time", "0.3", "--out", snap.to_str().unwrap(), "--width", "160",
-        "--height", "90", "--camera", "front", "--colour", "kind",
+        "render",
+        rec,
+        "--time",
+        "0.3",
+        "--out",
+        snap.to_str().unwrap(),
+        "--width",
+        "160",
+        "--height",
+        "90",
+        "--camera",
+        "front",
+        "--colour",
+        "kind",
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(std::fs::metadata(&snap).unwrap().len() > 0);
 
     let series = dir.path().join("series");
     let out = rubble(&[
-        "render", rec, "--every", "0.3", "--out-dir", series.to_str().unwrap(), "--gif",
-        "--width", "64", "--height", "48",
+        "render",
+        rec,
+        "--every",
+        "0.3",
+        "--out-dir",
+        series.to_str().unwrap(),
+        "--gif",
+        "--width",
+        "64",
+        "--height",
+        "48",
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    for f in ["frame_00000.png", "frame_00001.png", "frame_00002.png", "series.gif"] {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for f in [
+        "frame_00000.png",
+        "frame_00001.png",
+        "frame_00002.png",
+        "series.gif",
+    ] {
         assert!(series.join(f).exists(), "{f} missing");
     }
 }

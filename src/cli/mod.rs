@@ -8,8 +8,8 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 pub mod bench;
-pub mod run;
 mod render;
+pub mod run;
 mod view;
 
 #[derive(Parser, Debug)]
