@@ -11,6 +11,7 @@ mod plot;
 pub mod run;
 pub mod study;
 mod render;
+pub mod run;
 mod view;
 
 #[derive(Parser, Debug)]
