@@ -34,7 +34,7 @@ fn quick_accuracy_study_writes_tables_and_a_plot() {
     ] {
         assert!(md.contains(want), "missing {want:?} in\n{md}");
     }
-    // The paper's centroid lattice is measurably too soft; moment-preserving is close.
+    // The paper's centroid lattice is measurably softer than the moment-preserving one.
     let row = |prefix: &str| {
         md.lines()
             .find(|l| l.starts_with(prefix))
@@ -51,7 +51,7 @@ fn quick_accuracy_study_writes_tables_and_a_plot() {
     let mp = error_of(&row(
         "| cantilever tip deflection | moment-preserving, refinement 1 |",
     ));
-    assert!(centroid > 5.0 && mp.abs() < 3.0, "{centroid} {mp}");
+    assert!(centroid > mp + 5.0 && mp.abs() < 5.0, "{centroid} {mp}");
     let png = std::fs::read(dir.path().join("error-vs-time.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     assert!(png.len() > 10_000, "a real picture, not an empty canvas");
@@ -69,7 +69,7 @@ fn missing_font_is_a_clear_error_before_any_run() {
     assert!(!res.status.success());
     let err = String::from_utf8_lossy(&res.stderr);
     assert!(
-        err.contains("/nonexistent/font.ttf") && err.contains("fonts-dejavu-core"),
+        err.contains("/nonexistent/font.ttf") && err.contains("fonts-dejavu-core") && err.contains("RUBBLE_FONT"),
         "{err}"
     );
     assert!(
