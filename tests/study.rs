@@ -69,7 +69,9 @@ fn missing_font_is_a_clear_error_before_any_run() {
     assert!(!res.status.success());
     let err = String::from_utf8_lossy(&res.stderr);
     assert!(
-        err.contains("/nonexistent/font.ttf") && err.contains("fonts-dejavu-core") && err.contains("RUBBLE_FONT"),
+        err.contains("/nonexistent/font.ttf")
+            && err.contains("fonts-dejavu-core")
+            && err.contains("RUBBLE_FONT"),
         "{err}"
     );
     assert!(
