@@ -493,11 +493,11 @@ beam_section = "beam"
     };
     let mut scale: f64 = 0.0;
     let mut worst = [0.0f64; 2];
-    for half in 0..2 {
+    for half in &mut worst {
         for _ in 0..50_000 {
             sim.step().unwrap();
             scale = scale.max(sim.world.kinetic_energy());
-            worst[half] = worst[half].max(energy(&sim).abs());
+            *half = half.max(energy(&sim).abs());
         }
     }
     println!(
