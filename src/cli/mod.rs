@@ -1,13 +1,12 @@
 //! Command-line interface: one module per subcommand.
 
-mod inspect;
-
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
 pub mod bench;
+mod inspect;
 mod plot;
 pub mod run;
 pub mod study;
