@@ -8,10 +8,9 @@ use clap::{Parser, Subcommand};
 pub mod bench;
 mod inspect;
 mod plot;
-pub mod run;
-pub mod study;
 mod render;
 pub mod run;
+pub mod study;
 mod view;
 
 #[derive(Parser, Debug)]
