@@ -61,13 +61,15 @@ fn linear(c: [u8; 3]) -> Rgb {
 }
 
 /// Damage palette, ordered like [`BlockState`]: grey concrete turning yellow, orange,
-/// red; loose debris a dark brown so it reads as rubble.
-pub const DAMAGE_SRGB: [[u8; 3]; 5] = [
+/// red; loose debris a dark brown so it reads as rubble. Removed blocks are not
+/// drawn; their entry only keeps the table total.
+pub const DAMAGE_SRGB: [[u8; 3]; 6] = [
     srgb(190, 190, 185),
     srgb(235, 200, 40),
     srgb(240, 120, 20),
     srgb(200, 30, 30),
     srgb(110, 70, 45),
+    srgb(0, 0, 0),
 ];
 
 pub const KIND_SRGB: [[u8; 3]; 5] = [

@@ -30,6 +30,12 @@ pub fn block_instances(
         .iter()
         .enumerate()
         .filter_map(|(i, b)| {
+            // Blocks destroyed by a blast are gone from the picture.
+            if snapshot.frame.block_state.get(i)
+                == Some(&(engine::record::BlockState::Removed as u8))
+            {
+                return None;
+            }
             let p = snapshot.positions.get(i)?;
             let q = snapshot.orientations.get(i)?;
             let c = colours[i];

@@ -33,7 +33,9 @@ pub fn register_font() -> Result<(), String> {
         // Registered fonts live for the whole process.
         let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
         plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, bytes)
-            .map_err(|_| format!("{path} is not a font that can be read (expected TrueType/OpenType)"))
+            .map_err(|_| {
+                format!("{path} is not a font that can be read (expected TrueType/OpenType)")
+            })
     })
     .clone()
 }
