@@ -6,43 +6,22 @@ use engine::model::Model;
 use engine::pipeline::Simulation;
 use engine::scene;
 
-/// Materials and a 500 x 500 column section with 8 bars of 22 mm (DESIGN §8).
-pub const MATERIALS: &str = r#"
-[materials.concrete.C30]
-fc_mpa = 20.1
-ft_mpa = 2.01
-ec_mpa = 30000
-eps_co = 0.002
-eps_cu = 0.0033
-density_kg_m3 = 2500
-
-[materials.steel.HRB335]
-fy_mpa = 335
-es_mpa = 200000
-
-[sections.column]
-b_mm = 500
-h_mm = 500
-cover_mm = 30
-concrete = "C30"
-steel = "HRB335"
-bars = { layout = "perimeter", count = 8, diameter_mm = 22 }
-stirrups = { diameter_mm = 8, legs = 2, spacing_mm = 100 }
-
-[sections.beam]
-b_mm = 250
-h_mm = 600
-cover_mm = 30
-concrete = "C30"
-steel = "HRB335"
-bars = { layout = "top-bottom", top = 3, bottom = 3, diameter_mm = 20 }
-stirrups = { diameter_mm = 8, legs = 2, spacing_mm = 150 }
-"#;
+/// Materials and the 500 x 500 column and 250 x 600 beam sections (DESIGN §8).
+pub use engine::study::MATERIALS;
 
 pub fn build(text: &str) -> Simulation {
     let scene = scene::parse(text, "test.toml").unwrap_or_else(|e| panic!("{e}"));
     let model = Model::from_scene(&scene);
     Simulation::new(&scene, model).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The bundled one-bay portal frame scene.
+pub fn portal() -> String {
+    std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../models/portal-frame.toml"
+    ))
+    .unwrap()
 }
 
 /// Runs to the end with no sinks and returns the simulation.

@@ -4,13 +4,7 @@ mod common;
 
 use engine::record::MemberKind;
 
-fn portal() -> String {
-    std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../models/portal-frame.toml"
-    ))
-    .unwrap()
-}
+use common::portal;
 
 #[test]
 fn portal_frame_settles_to_static_equilibrium_without_drift() {

@@ -3,13 +3,7 @@
 
 mod common;
 
-fn portal() -> String {
-    std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../models/portal-frame.toml"
-    ))
-    .unwrap()
-}
+use common::portal;
 
 #[test]
 fn scene_without_ground_motion_or_contacts_builds_neither_stage() {
