@@ -23,6 +23,7 @@ fn write_recording(path: &Path) {
         energy_error: 0.0,
         stages: Vec::new(),
         metrics: Vec::new(),
+        debris: None,
     })
     .unwrap();
 }

@@ -17,6 +17,7 @@ fn summary(end: f64) -> RunSummary {
         energy_error: 0.0,
         stages: Vec::new(),
         metrics: Vec::new(),
+        debris: None,
     }
 }
 
