@@ -131,11 +131,8 @@ impl Simulation {
             }));
         }
         list.push(Box::new(stages::integrate::Kick));
-        // After the second half-kick: work of the foundations, then impacts on the
-        // velocities the next drift will use.
-        if shaking.is_some() {
-            list.push(Box::new(stages::ground_motion::GroundWork::default()));
-        }
+        // After the second half-kick: impacts on the velocities the next drift
+        // will use. (The work of moving foundations is booked by the bond stage.)
         if fx.contacts {
             list.push(Box::new(stages::contacts::Contacts::new(
                 &world,

@@ -1,8 +1,8 @@
 //! Earthquake excitation (DESIGN §3.6): the ground and the kinematic foundation
 //! blocks follow the integrated record. `GroundShaking` runs after the drift and
 //! before the force stages, so springs see the foundations where they are at the
-//! new time; `GroundWork`, after the second half-kick, books the work the moving
-//! foundations do on the structure.
+//! new time. The work the moving foundations do on the structure is booked by
+//! the bond stage, from the spring forces on them.
 
 use nalgebra::Vector3;
 
@@ -57,35 +57,3 @@ impl Stage for GroundShaking {
     }
 }
 
-/// Work of the foundations on the structure: the springs push each foundation
-/// with `F` (accumulated on it by the bond stage), so the structure receives `−F`
-/// through a foundation displaced by `Δx`; trapezoidal over the step.
-#[derive(Default)]
-pub struct GroundWork {
-    last: Vec<(Vector3<f64>, Vector3<f64>)>,
-}
-
-impl Stage for GroundWork {
-    fn name(&self) -> &'static str {
-        "ground motion"
-    }
-
-    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
-        let b = &w.blocks;
-        let mut k = 0;
-        for i in 0..b.len() {
-            if !b.kinematic[i] {
-                continue;
-            }
-            let (f, x) = (b.force[i], b.position[i]);
-            if let Some((f_prev, x_prev)) = self.last.get(k) {
-                w.energies.input_work -= 0.5 * (f + f_prev).dot(&(x - x_prev));
-                self.last[k] = (f, x);
-            } else {
-                self.last.push((f, x));
-            }
-            k += 1;
-        }
-        Ok(())
-    }
-}
