@@ -292,7 +292,9 @@ fn main() {
         .filter_map(|a| a.parse().ok())
         .collect();
     if sizes.is_empty() {
-        sizes = vec![1000, 5000];
+        // `cargo bench` passes --bench; `cargo test --all-targets` runs a smoke size.
+        let benching = std::env::args().any(|a| a == "--bench");
+        sizes = if benching { vec![1000, 5000] } else { vec![50] };
     }
     println!(
         "debris: cuboids {}x{}x{} m, density {DENSITY}, {STEPS} steps of {DT} s; rayon threads {}",
