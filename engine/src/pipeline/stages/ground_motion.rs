@@ -56,4 +56,3 @@ impl Stage for GroundShaking {
         Ok(())
     }
 }
-
