@@ -81,10 +81,10 @@ fn run_at_the_critical_step_stays_finite_and_bounded() {
     let e0 = energy(&sim);
     // Verlet's energy oscillates near its limit; what must not happen is growth.
     let mut peak = [0.0f64; 2];
-    for half in 0..2 {
+    for p in peak.iter_mut() {
         for _ in 0..50_000 {
             sim.step().unwrap();
-            peak[half] = peak[half].max(energy(&sim));
+            *p = p.max(energy(&sim));
         }
     }
     println!("peak energy over the first and second 50 000 steps: {peak:?}");

@@ -81,6 +81,7 @@ pub struct CollapseReport {
 }
 
 impl CollapseReport {
+    #[allow(clippy::needless_range_loop)] // structure-of-arrays: one index, several arrays
     pub fn compute(w: &World, t: &Tracker, initial: &[[f64; 3]]) -> CollapseReport {
         let peak = t.kinetic.iter().map(|&(_, k)| k).fold(0.0, f64::max);
         let trigger = t.trigger;

@@ -514,13 +514,13 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
     })
 }
 
-fn materials(
-    c: &Checker,
-    raw: &RawMaterials,
-) -> R<(
+/// Named concretes with their cohesion and friction, and named steels.
+type Materials = (
     Vec<(String, ConcreteMaterial, f64, f64)>,
     Vec<(String, SteelMaterial)>,
-)> {
+);
+
+fn materials(c: &Checker, raw: &RawMaterials) -> R<Materials> {
     let mut concrete = Vec::new();
     for (name, m) in &raw.concrete {
         let p = |k: &str| at!["materials", "concrete", name.clone(), k];

@@ -21,6 +21,7 @@ use crate::pipeline::world::World;
 const CHUNK: usize = 256;
 
 /// `v += F/m Δt/2`, `L += τ Δt/2`, for dynamic blocks.
+#[allow(clippy::needless_range_loop)] // structure-of-arrays: one index, several arrays
 fn half_kick(b: &mut BlockSet, removed: &[bool], dt: f64) {
     let h = 0.5 * dt;
     for i in 0..b.len() {
