@@ -11,6 +11,7 @@ pub mod narrow_phase;
 pub mod pair_filter;
 pub mod params;
 pub mod solver;
+pub mod verlet_list;
 
 #[cfg(test)]
 mod validation;

@@ -1,6 +1,13 @@
 //! Which block pairs contact detection may test (DESIGN §3.5: only blocks that share
 //! no interface). Bonded neighbours are held by their springs and never tested; the
 //! pipeline calls [`PairFilter::separate`] when an interface loses its last spring.
+//!
+//! Second neighbours — two blocks bonded to a common third, like a beam end and
+//! the column above the joint they both hang from — are not tested either (the
+//! 1–3 exclusion of molecular dynamics): they touch along an edge from the start,
+//! their relative motion is the springs' business, and testing them made an intact
+//! frame's hundreds of joint edges the contact stage's main cost. The exclusion
+//! lifts as soon as either of the two bonds to the common block separates.
 
 /// Bonded block pairs, and whether contact detection has anything to do yet.
 #[derive(Clone, Debug, Default)]
@@ -109,9 +116,24 @@ impl PairFilter {
         }
     }
 
-    /// Whether contact detection may test the pair `(a, b)`.
+    /// Whether `a` and `b` are both bonded to some third block.
+    pub fn share_neighbour(&self, a: usize, b: usize) -> bool {
+        let (la, lb) = (&self.neighbours[a], &self.neighbours[b]);
+        let (mut i, mut j) = (0, 0);
+        while i < la.len() && j < lb.len() {
+            match la[i].cmp(&lb[j]) {
+                std::cmp::Ordering::Less => i += 1,
+                std::cmp::Ordering::Greater => j += 1,
+                std::cmp::Ordering::Equal => return true,
+            }
+        }
+        false
+    }
+
+    /// Whether contact detection may test the pair `(a, b)`: neither removed,
+    /// neither bonded to the other nor both to a common block.
     pub fn may_touch(&self, a: usize, b: usize) -> bool {
-        !self.removed[a] && !self.removed[b] && !self.is_bonded(a, b)
+        !self.removed[a] && !self.removed[b] && !self.is_bonded(a, b) && !self.share_neighbour(a, b)
     }
 }
 
@@ -128,10 +150,13 @@ mod tests {
         assert!(!f.is_active());
         assert!(f.is_bonded(1, 0) && f.is_bonded(2, 1));
         assert!(!f.may_touch(0, 1));
-        assert!(f.may_touch(0, 2));
+        // 0 and 2 both hang from 1.
+        assert!(f.share_neighbour(0, 2) && !f.may_touch(0, 2));
+        assert!(f.may_touch(0, 3));
         assert!(f.separate(1, 0));
         assert!(f.is_active());
         assert!(!f.is_bonded(0, 1) && f.may_touch(0, 1));
+        assert!(!f.share_neighbour(0, 2) && f.may_touch(0, 2));
         assert!(!f.separate(0, 1));
         f.remove_block(2);
         assert!(!f.is_bonded(1, 2));

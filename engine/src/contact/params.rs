@@ -66,6 +66,10 @@ pub struct ContactParams {
     /// Contacts are kept while the gap is below this distance [m] plus the distance
     /// the pair can close in one step (speculative contacts; default 2 mm).
     pub margin: f64,
+    /// Candidate pairs are found with boxes grown by this much [m] and reused until
+    /// some block has moved (or can move in a step) farther (Verlet list; default
+    /// 20 mm: an intact frame never rebuilds it, falling debris every few dozen steps).
+    pub skin: f64,
     /// Penetration [m] left uncorrected, so resting contacts persist (default 0.1 mm).
     pub slop: f64,
     /// Fraction of the remaining penetration removed per step by the position
@@ -108,6 +112,7 @@ impl Default for ContactParams {
             ground_friction: 0.6,
             resting_speed: 0.25,
             margin: 2e-3,
+            skin: 0.02,
             slop: 1e-4,
             correction: 0.8,
             max_penetration_fraction: 0.25,

@@ -11,7 +11,7 @@
 use nalgebra::{UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
-use super::broad_phase::{Aabb, BroadPhase};
+use super::broad_phase::Aabb;
 use super::ground::GroundPlane;
 use super::impulse::{
     BodiesPtr, Constraint, IslandStats, Row, STATIC, SolverBody, correct_island, solve_island,
@@ -19,6 +19,7 @@ use super::impulse::{
 use super::narrow_phase::{BoxPose, MAX_POINTS, RawContact, cuboid_cuboid, cuboid_ground};
 use super::pair_filter::PairFilter;
 use super::params::ContactParams;
+use super::verlet_list::VerletList;
 use crate::model::BlockSet;
 
 /// Second index of a block–ground pair.
@@ -49,7 +50,8 @@ pub struct ContactStats {
     pub max_sweeps: u32,
     /// Deepest penetration found before correction [m].
     pub max_penetration: f64,
-    /// Steps in which the broad phase ran (zero while nothing is free).
+    /// Steps in which contact detection ran, through the broad phase or its
+    /// Verlet list (zero while nothing is free).
     pub broad_phase_runs: u64,
     /// Blocks asleep after the step.
     pub asleep: usize,
@@ -125,7 +127,7 @@ pub struct ContactSolver {
     pub params: ContactParams,
     /// Accumulated wall time per phase, for profiling.
     pub times: PhaseTimes,
-    broad: BroadPhase,
+    candidates: VerletList,
     aabbs: Vec<Aabb>,
     margins: Vec<f64>,
     pairs: Vec<(u32, u32)>,
@@ -218,13 +220,17 @@ impl ContactSolver {
         self.held.extend((0..n).map(|i| filter.has_bonds(i)));
         self.bounds(blocks, filter, dt);
 
-        // Broad phase, then block–ground candidates, in one sorted list. Pairs of
-        // blocks that cannot move (asleep or kinematic) are never candidates.
+        // Broad phase (through the Verlet list), then block–ground candidates, in one
+        // sorted list. Pairs of blocks that cannot move (asleep or kinematic) are
+        // never candidates.
         let kin = &blocks.kinematic;
         let asleep = &self.asleep;
         let frozen = |i: usize| kin[i] || asleep[i];
-        self.broad.find_pairs(
+        self.candidates.find_pairs(
+            blocks,
             &self.aabbs,
+            &self.margins,
+            p.skin,
             |i| !filter.is_removed(i),
             |i, j| !(frozen(i) && frozen(j)) && filter.may_touch(i, j),
             &mut self.pairs,

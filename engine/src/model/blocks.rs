@@ -91,9 +91,11 @@ impl BlockSet {
 
     /// Recomputes angular velocity from angular momentum for block `i`.
     pub fn refresh_angular_velocity(&mut self, i: usize) {
-        let r = &self.rotation[i];
-        let body = r.tr_mul(&self.angular_momentum[i]);
-        self.angular_velocity[i] = r * body.component_mul(&self.inv_inertia[i]);
+        self.angular_velocity[i] = angular_velocity(
+            &self.rotation[i],
+            &self.angular_momentum[i],
+            &self.inv_inertia[i],
+        );
     }
 
     /// Applies an impulse `j` at world point `p` (velocity-level change).
@@ -110,4 +112,14 @@ impl BlockSet {
     pub fn point_velocity(&self, i: usize, p: &Vector3<f64>) -> Vector3<f64> {
         self.velocity[i] + self.angular_velocity[i].cross(&(p - self.position[i]))
     }
+}
+
+/// World angular velocity `ω = R I⁻¹ Rᵀ L` of a block with rotation `r`, world
+/// angular momentum `l` and principal inverse inertia `inv_inertia`.
+pub fn angular_velocity(
+    r: &Matrix3<f64>,
+    l: &Vector3<f64>,
+    inv_inertia: &Vector3<f64>,
+) -> Vector3<f64> {
+    r * r.tr_mul(l).component_mul(inv_inertia)
 }

@@ -6,7 +6,7 @@ pub mod frame;
 pub mod interfaces;
 pub mod lattice;
 
-pub use blocks::{BlockInfo, BlockSet};
+pub use blocks::{BlockInfo, BlockSet, angular_velocity};
 pub use interfaces::{InterfaceSet, SpringSet};
 
 use crate::record::{

@@ -550,13 +550,16 @@ fn ground_motion(
 /// First non-finite block quantity, described; `None` when all is finite.
 fn non_finite(w: &World) -> Option<String> {
     let b = &w.blocks;
-    let sum = |v: &[Vector3<f64>]| v.iter().fold(0.0, |s, x| s + x.x + x.y + x.z);
-    let total = sum(&b.position)
-        + sum(&b.velocity)
-        + sum(&b.force)
-        + sum(&b.angular_momentum)
-        + sum(&b.torque);
-    if total.is_finite() {
+    if [
+        &b.position,
+        &b.velocity,
+        &b.force,
+        &b.angular_momentum,
+        &b.torque,
+    ]
+    .into_iter()
+    .all(|v| all_finite(v))
+    {
         return None;
     }
     for i in 0..b.len() {
@@ -572,6 +575,24 @@ fn non_finite(w: &World) -> Option<String> {
             }
         }
     }
-    // Finite values whose sum overflowed: not an error.
     None
+}
+
+/// Whether every component is finite: `x·0` is 0 for a finite `x` and NaN
+/// otherwise. Summed in four independent lanes, so it takes a few microseconds
+/// for thousands of blocks (one serial sum after every stage cost more than the
+/// integrator).
+fn all_finite(v: &[Vector3<f64>]) -> bool {
+    let mut lanes = [Vector3::zeros(); 4];
+    let chunks = v.chunks_exact(4);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for (lane, x) in lanes.iter_mut().zip(c) {
+            *lane += x * 0.0;
+        }
+    }
+    for x in rest {
+        lanes[0] += x * 0.0;
+    }
+    lanes.iter().all(|l| l.iter().all(|x| *x == 0.0))
 }
