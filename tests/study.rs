@@ -1,4 +1,5 @@
-//! `rubble study accuracy --quick` end to end: the report and the plot.
+//! `rubble study accuracy` (reference problems and the examples) and `rubble
+//! study intensity` end to end: the reports and the plots.
 
 mod common;
 
@@ -47,6 +48,60 @@ fn quick_accuracy_study_writes_tables_and_a_plot() {
     let png = std::fs::read(dir.path().join("error-vs-time.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     assert!(png.len() > 10_000, "a real picture, not an empty canvas");
+}
+
+/// The examples' sweep, cut short: every run is compared with the finest of its
+/// group, which therefore shows no error, and the coarse model does differ.
+#[test]
+fn quick_example_study_compares_each_run_with_the_finest() {
+    let dir = tempfile::tempdir().unwrap();
+    let models = concat!(env!("CARGO_MANIFEST_DIR"), "/models");
+    succeed(
+        rubble()
+            .args([
+                "study",
+                "accuracy",
+                "--examples",
+                "--quick",
+                "--models",
+                models,
+            ])
+            .arg("--out")
+            .arg(dir.path()),
+    );
+    let md = std::fs::read_to_string(dir.path().join("examples.md")).unwrap();
+    for want in [
+        "study accuracy --examples --quick",
+        "| problem | setting | finest run | measured |",
+        "## Blocks per member",
+        "## Safety factor",
+        "## Impact law",
+        "| demolition debris reach | constant e=0.5",
+        "cut short at 1 s",
+        "examples.png",
+    ] {
+        assert!(md.contains(want), "missing {want:?} in\n{md}");
+    }
+    let cells = |prefix: &str| -> Vec<String> {
+        let line = md
+            .lines()
+            .find(|l| l.starts_with(prefix))
+            .unwrap_or_else(|| panic!("no row {prefix} in\n{md}"));
+        line.split('|').map(|c| c.trim().to_string()).collect()
+    };
+    for problem in ["demolition debris reach", "shaking-table peak drift"] {
+        let finest = cells(&format!("| {problem} | 2 blocks per member |"));
+        let coarse = cells(&format!("| {problem} | 1 blocks per member |"));
+        assert_eq!(finest[5], "+0.000 %", "{finest:?}");
+        assert_eq!(
+            coarse[3], finest[4],
+            "the reference is the finest run's value"
+        );
+        let error: f64 = coarse[5].trim_end_matches(" %").parse().unwrap();
+        assert!(error.is_finite() && error != 0.0, "{coarse:?}");
+    }
+    let png = std::fs::read(dir.path().join("examples.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
 }
 
 #[test]

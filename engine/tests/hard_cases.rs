@@ -437,6 +437,28 @@ fn bonded_body_falling_whole_lands_on_the_ground() {
     assert!(summary.energy_error < 0.05, "{}", summary.energy_error);
 }
 
+/// A run that blows up is stopped while its numbers are still finite: a block
+/// kicked to 20 km/s stops the run at that instant with a message naming it.
+#[test]
+fn a_block_at_an_unphysical_speed_stops_the_run_naming_it() {
+    let kick = "[[events]]\nat_s = 0.1\naction = \"impulse\"\nvelocity_m_s = [20000.0, 0.0, 0.0]\nselect = { kind = \"column\" }\n";
+    let scene = scene::parse(&cantilever(kick, false, 0.5), "kick.toml").unwrap();
+    let mut sim = Simulation::new(&scene, Model::from_scene(&scene)).unwrap();
+    let summary = sim.run(&mut Vec::new(), &AtomicBool::new(false), &mut |_| {});
+    let RunStatus::NonFinite { message } = &summary.status else {
+        panic!("{:?}", summary.status);
+    };
+    assert!(
+        message.contains("diverged") && message.contains("t = 0.1") && message.contains("column"),
+        "{message}"
+    );
+    assert!(
+        sim.world.time < 0.11,
+        "stopped at once, not at {}",
+        sim.world.time
+    );
+}
+
 /// The model of `text` with the top column block made `ratio` times heavier
 /// (a heavy mass on a light column: neighbours with a mass ratio of `ratio`).
 fn heavy_top(text: &str, ratio: f64) -> Simulation {

@@ -23,6 +23,8 @@ fn colour(p: Problem) -> RGBColor {
         Problem::CantileverPeriod => RGBColor(255, 127, 14),
         Problem::FreeFall => RGBColor(44, 160, 44),
         Problem::Rebound => RGBColor(214, 39, 40),
+        Problem::Demolition => RGBColor(148, 103, 189),
+        Problem::ShakingTable => RGBColor(140, 86, 75),
     }
 }
 
@@ -35,7 +37,15 @@ pub fn error_against_time(
     file: &Path,
     _font: Font,
 ) -> anyhow::Result<()> {
+    // Runs that stopped (diverged) have no error to draw.
+    let runs: Vec<(Case, Outcome)> = runs
+        .iter()
+        .filter(|(_, o)| o.error.is_finite() && o.wall_seconds.is_finite())
+        .copied()
+        .collect();
+    let runs = &runs[..];
     let pct = |o: &Outcome| (o.error.abs() * 100.0).max(FLOOR);
+    let examples = runs.iter().any(|(c, _)| c.problem.is_example());
     let (mut t_lo, mut t_hi, mut e_hi) = (f64::INFINITY, 0.0f64, FLOOR * 10.0);
     for (_, o) in runs {
         t_lo = t_lo.min(o.wall_seconds);
@@ -59,13 +69,20 @@ pub fn error_against_time(
         chart
             .configure_mesh()
             .x_desc("wall time per run [s] (release build)")
-            .y_desc("|error| against the known answer [%]")
+            .y_desc(if examples {
+                "|error| against the finest run [%]"
+            } else {
+                "|error| against the known answer [%]"
+            })
             .x_label_formatter(&|v| format!("{v:.3}"))
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .label_style(("sans-serif", 18))
             .axis_desc_style(("sans-serif", 20))
             .draw()?;
-        for p in Problem::ALL {
+        let mut problems: Vec<Problem> = runs.iter().map(|(c, _)| c.problem).collect();
+        problems.sort();
+        problems.dedup();
+        for p in problems {
             let c = colour(p);
             let pts: Vec<(f64, f64)> = runs
                 .iter()
@@ -82,7 +99,14 @@ pub fn error_against_time(
         }
         let defaults: Vec<(f64, f64)> = runs
             .iter()
-            .filter(|(case, _)| case.settings == Settings::DEFAULT)
+            .filter(|(case, _)| {
+                let base = if case.problem.is_example() {
+                    engine::study::examples::BASE
+                } else {
+                    Settings::DEFAULT
+                };
+                case.settings == base
+            })
             .map(|(_, o)| (o.wall_seconds, pct(o)))
             .collect();
         chart
@@ -91,7 +115,11 @@ pub fn error_against_time(
                     .iter()
                     .map(|&pt| Circle::new(pt, 11, BLACK.stroke_width(2))),
             )?
-            .label("engine defaults")
+            .label(if examples {
+                "the examples' settings"
+            } else {
+                "engine defaults"
+            })
             .legend(|(x, y)| Circle::new((x + 10, y), 8, BLACK.stroke_width(2)));
         chart
             .configure_series_labels()

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 
-use engine::study::{self, Case, Outcome, Sweep};
+use engine::study::{self, Case, ExampleSource, Outcome, Sweep};
 
 use super::plot;
 
@@ -43,16 +43,26 @@ pub struct IntensityArgs {
 
 #[derive(clap::Args, Debug)]
 pub struct AccuracyArgs {
-    /// Two values of each choice (about a minute) instead of the full sweep.
+    /// Two values of each choice (about a minute) instead of the full sweep;
+    /// with --examples, short runs of coarse models (a check, not a study).
     #[arg(long)]
     pub quick: bool,
+    /// Sweep the two bundled examples (demolition, shaking table) against their
+    /// finest runs instead of the reference problems: examples.md and
+    /// examples.png (about 40 minutes on 2 cores).
+    #[arg(long)]
+    pub examples: bool,
+    /// Folder of the bundled scenes, for --examples.
+    #[arg(long, default_value = "models")]
+    pub models: PathBuf,
     /// Folder for README.md and the plot.
     #[arg(short, long, default_value = "docs/accuracy-cost")]
     pub out: PathBuf,
 }
 
-/// Name of the plot beside the report.
+/// Names of the plots beside the reports.
 pub const PLOT: &str = "error-vs-time.png";
+pub const EXAMPLES_PLOT: &str = "examples.png";
 
 pub fn run(cmd: StudyCommand) -> anyhow::Result<ExitCode> {
     match cmd {
@@ -64,26 +74,54 @@ pub fn run(cmd: StudyCommand) -> anyhow::Result<ExitCode> {
 fn accuracy(args: AccuracyArgs) -> anyhow::Result<ExitCode> {
     // Fail before the sweep, not after it, if the plot cannot have text.
     let font = plot::load_font()?;
-    let sweep = if args.quick {
-        Sweep::Quick
+    let cases = if args.examples {
+        study::examples::cases(args.quick)
+    } else if args.quick {
+        study::cases(Sweep::Quick)
     } else {
-        Sweep::Full
+        study::cases(Sweep::Full)
     };
-    let cases = study::cases(sweep);
+    let source = ExampleSource {
+        models: args.models.clone(),
+        quick: args.quick,
+    };
     let started = Instant::now();
     let mut runs: Vec<(Case, Outcome)> = Vec::with_capacity(cases.len());
     for (k, case) in cases.iter().enumerate() {
-        let o = case
-            .problem
-            .run(&case.settings)
-            .with_context(|| format!("{} with {}", case.problem.title(), case.settings.label()))?;
+        // A setting that two groups share (the base) runs once.
+        let done = runs
+            .iter()
+            .find(|(c, _)| c.problem == case.problem && c.settings == case.settings);
+        let o = match done {
+            Some((_, o)) => *o,
+            None => match case.problem.run(&case.settings, &source) {
+                Ok(o) => o,
+                // A run that blows up is a result of the study, not its end.
+                Err(e @ study::StudyError::Run { .. }) => {
+                    println!("        {e}");
+                    Outcome::stopped(case)
+                }
+                Err(e) => {
+                    return Err(e).with_context(|| {
+                        format!("{} with {}", case.problem.title(), case.settings.label())
+                    });
+                }
+            },
+        };
+        let result = if !o.measured.is_finite() {
+            "stopped: diverged".to_string()
+        } else if case.problem.is_example() {
+            let (_, unit) = case.problem.quantity();
+            format!("{:>9.4} {unit:<2}", o.measured)
+        } else {
+            format!("error {:+9.4} %", o.error * 100.0)
+        };
         println!(
-            "[{:>2}/{}] {:<36} {:<44} error {:+9.4} %  {:7.2} s",
+            "[{:>2}/{}] {:<36} {:<44} {result}  {:7.2} s",
             k + 1,
             cases.len(),
             case.problem.title(),
             study::report::setting_of(case),
-            o.error * 100.0,
             o.wall_seconds
         );
         runs.push((*case, o));
@@ -91,13 +129,31 @@ fn accuracy(args: AccuracyArgs) -> anyhow::Result<ExitCode> {
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     let command = format!(
-        "cargo run --release --bin rubble -- study accuracy{}",
+        "cargo run --release --bin rubble -- study accuracy{}{}",
+        if args.examples { " --examples" } else { "" },
         if args.quick { " --quick" } else { "" }
     );
-    let md = study::report::markdown(&runs, &command, &machine(), PLOT);
-    let report = args.out.join("README.md");
+    let (md, report, png) = if args.examples {
+        study::examples::against_finest(&mut runs);
+        (
+            study::report::examples_markdown(
+                &runs,
+                args.quick,
+                &command,
+                &machine(),
+                EXAMPLES_PLOT,
+            ),
+            args.out.join("examples.md"),
+            args.out.join(EXAMPLES_PLOT),
+        )
+    } else {
+        (
+            study::report::markdown(&runs, &command, &machine(), PLOT),
+            args.out.join("README.md"),
+            args.out.join(PLOT),
+        )
+    };
     std::fs::write(&report, md).with_context(|| format!("cannot write {}", report.display()))?;
-    let png = args.out.join(PLOT);
     plot::error_against_time(&runs, &png, font)?;
     println!(
         "{} runs in {:.0} s; wrote {} and {}",

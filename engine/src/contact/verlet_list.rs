@@ -108,6 +108,7 @@ mod tests {
     /// gives exactly the pairs a fresh broad phase finds, while rebuilding on only
     /// some of the steps.
     #[test]
+    #[allow(clippy::needless_range_loop)] // structure-of-arrays blocks
     fn reused_pairs_are_the_fresh_broad_phase_pairs() {
         let mut seed = 7u64;
         let mut rnd = || {
@@ -137,7 +138,7 @@ mod tests {
         let (mut got, mut want) = (Vec::new(), Vec::new());
         let (mut aabbs, mut travel) = (vec![], vec![]);
         let include = |i: usize| i % 37 != 5;
-        let accept = |i: usize, j: usize| (i + j) % 11 != 0;
+        let accept = |i: usize, j: usize| !(i + j).is_multiple_of(11);
         for _ in 0..400 {
             aabbs.clear();
             travel.clear();

@@ -97,8 +97,11 @@ impl DebrisReport {
             lo.x.min(footprint.min[0]).floor() - CELL,
             lo.y.min(footprint.min[1]).floor() - CELL,
         ];
-        let nx = (((hi.x.max(footprint.max[0]) - origin[0]) / CELL).ceil() as usize + 1).min(4096);
-        let ny = (((hi.y.max(footprint.max[1]) - origin[1]) / CELL).ceil() as usize + 1).min(4096);
+        // At most 4096 cells a side, whatever the spread (a thrown block far away
+        // is cut to the edge, not an overflow).
+        let cells = |span: f64| ((span / CELL).ceil().clamp(0.0, 4095.0)) as usize + 1;
+        let nx = cells(hi.x.max(footprint.max[0]) - origin[0]);
+        let ny = cells(hi.y.max(footprint.max[1]) - origin[1]);
         let mut heights = vec![0.0f64; nx * ny];
         let mut max_height = 0.0f64;
         for &i in &live {
@@ -123,7 +126,7 @@ impl DebrisReport {
             let band = if d <= 0.0 {
                 0
             } else {
-                1 + (d / CELL).floor() as usize
+                1 + (d / CELL).floor().min(4096.0) as usize
             };
             if mass_by_distance.len() <= band {
                 mass_by_distance.resize(band + 1, 0.0);

@@ -547,7 +547,12 @@ fn ground_motion(
     Ok((motion, g.start))
 }
 
-/// First non-finite block quantity, described; `None` when all is finite.
+/// Speed [m/s] above which a block has diverged: nothing in a collapse moves at
+/// a hundredth of it, and a run blowing up passes it long before it overflows.
+pub const DIVERGED_SPEED: f64 = 1e4;
+
+/// First non-finite (or diverged) block quantity, described; `None` when all is
+/// well.
 fn non_finite(w: &World) -> Option<String> {
     let b = &w.blocks;
     if [
@@ -560,7 +565,18 @@ fn non_finite(w: &World) -> Option<String> {
     .into_iter()
     .all(|v| all_finite(v))
     {
-        return None;
+        return b
+            .velocity
+            .iter()
+            .position(|v| v.norm_squared() > DIVERGED_SPEED * DIVERGED_SPEED)
+            .map(|i| {
+                format!(
+                    "{} has diverged: it moves at {:.3e} m/s (velocity {:?})",
+                    w.describe_block(i),
+                    b.velocity[i].norm(),
+                    b.velocity[i]
+                )
+            });
     }
     for i in 0..b.len() {
         for (what, v) in [

@@ -5,6 +5,7 @@
 //! study and `report` writes its tables.
 
 pub mod cantilever;
+pub mod examples;
 pub mod free_fall;
 pub mod intensity;
 pub mod rebound;
@@ -19,6 +20,7 @@ use crate::pipeline::{Simulation, Stage, StageError, World};
 use crate::record::RunStatus;
 use crate::scene::{self, SceneError};
 
+pub use examples::ExampleSource;
 pub use sweep::{Case, Sweep, cases};
 
 /// The modelling and numerical choices a study varies.
@@ -111,6 +113,10 @@ pub enum Problem {
     FreeFall,
     /// A block dropped flat on the ground rebounds to e(v)² of its drop height.
     Rebound,
+    /// The demolition example's debris reach (no known answer: the finest run).
+    Demolition,
+    /// The shaking-table example's peak storey drift at one level (likewise).
+    ShakingTable,
 }
 
 impl Problem {
@@ -127,6 +133,8 @@ impl Problem {
             Problem::CantileverPeriod => "cantilever first period",
             Problem::FreeFall => "free fall of a storey-removed frame",
             Problem::Rebound => "drop-test rebound",
+            Problem::Demolition => "demolition debris reach",
+            Problem::ShakingTable => "shaking-table peak drift",
         }
     }
 
@@ -137,17 +145,34 @@ impl Problem {
             Problem::CantileverPeriod => ("period", "ms"),
             Problem::FreeFall => ("time to the ground", "ms"),
             Problem::Rebound => ("rebound height", "mm"),
+            Problem::Demolition => ("debris beyond the front face", "m"),
+            Problem::ShakingTable => ("peak storey drift", "%"),
         }
     }
 
-    /// Runs the problem under `settings`.
-    pub fn run(&self, settings: &Settings) -> Result<Outcome, StudyError> {
+    /// One of the paper's examples, compared with its finest run.
+    pub fn is_example(&self) -> bool {
+        matches!(self, Problem::Demolition | Problem::ShakingTable)
+    }
+
+    /// Runs the problem under `settings` (an example from `examples`). An
+    /// example's expected value and error are those of its own run until
+    /// [`examples::against_finest`] sets them.
+    pub fn run(
+        &self,
+        settings: &Settings,
+        examples: &ExampleSource,
+    ) -> Result<Outcome, StudyError> {
         let t0 = Instant::now();
         let (expected, measured, steps) = match self {
             Problem::CantileverDeflection => cantilever::deflection(settings)?,
             Problem::CantileverPeriod => cantilever::period(settings)?,
             Problem::FreeFall => free_fall::run(settings)?,
             Problem::Rebound => rebound::run(settings)?,
+            Problem::Demolition | Problem::ShakingTable => {
+                let (measured, steps) = examples::run(*self, settings, examples)?;
+                (measured, measured, steps)
+            }
         };
         Ok(Outcome {
             problem: *self,
@@ -174,6 +199,22 @@ pub struct Outcome {
     /// Wall time of model generation and simulation [s].
     pub wall_seconds: f64,
     pub steps: u64,
+}
+
+impl Outcome {
+    /// The outcome of a run that stopped before its answer (it diverged): no
+    /// value and no error, so the report and the plot show it as stopped.
+    pub fn stopped(case: &Case) -> Outcome {
+        Outcome {
+            problem: case.problem,
+            settings: case.settings,
+            expected: f64::NAN,
+            measured: f64::NAN,
+            error: f64::NAN,
+            wall_seconds: f64::NAN,
+            steps: 0,
+        }
+    }
 }
 
 /// Why a study run could not give a figure.

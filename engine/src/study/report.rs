@@ -49,7 +49,11 @@ pub fn knee<'a>(runs: &[&'a (Case, Outcome)]) -> Option<&'a (Case, Outcome)> {
 /// `plot` is the picture's file name beside it.
 pub fn markdown(runs: &[(Case, Outcome)], command: &str, machine: &str, plot: &str) -> String {
     let mut md = String::new();
-    let total: f64 = runs.iter().map(|(_, o)| o.wall_seconds).sum();
+    let total: f64 = runs
+        .iter()
+        .map(|(_, o)| o.wall_seconds)
+        .filter(|t| t.is_finite())
+        .sum();
     let _ = writeln!(md, "# What accuracy costs in time\n");
     let _ = writeln!(
         md,
@@ -58,7 +62,8 @@ pub fn markdown(runs: &[(Case, Outcome)], command: &str, machine: &str, plot: &s
          varied around the engine's defaults (safety factor {}, {} blocks per \
          member, the paper's 8 + 8 lattices, moment-preserving placement, the \
          concrete impact law e(v)). Error = measured / expected − 1; wall time \
-         covers model generation and the whole run (settling included).\n",
+         covers model generation and the whole run (settling included). The two \
+         examples, against their finest runs, are in [examples.md](examples.md).\n",
         super::Settings::DEFAULT.safety_factor,
         super::Settings::DEFAULT.blocks_per_member
     );
@@ -89,6 +94,18 @@ pub fn markdown(runs: &[(Case, Outcome)], command: &str, machine: &str, plot: &s
          law. Once the block is free no spring limits the step, so the engine \
          takes its largest step (1 ms) whatever the safety factor.\n"
     );
+    tables(&mut md, runs, "expected");
+    let _ = writeln!(
+        md,
+        "## Recommended defaults
+
+{RECOMMENDATION}"
+    );
+    md
+}
+
+/// One table per swept choice, with the knee of each problem's curve.
+fn tables(md: &mut String, runs: &[(Case, Outcome)], reference: &str) {
     let mut groups: Vec<&str> = Vec::new();
     for (c, _) in runs {
         if !groups.contains(&c.varies) {
@@ -99,11 +116,20 @@ pub fn markdown(runs: &[(Case, Outcome)], command: &str, machine: &str, plot: &s
         let _ = writeln!(md, "## {}\n", capitalise(g));
         let _ = writeln!(
             md,
-            "| problem | setting | expected | measured | error | wall [s] | steps |\n|---|---|---:|---:|---:|---:|---:|"
+            "| problem | setting | {reference} | measured | error | wall [s] | steps |\n|---|---|---:|---:|---:|---:|---:|"
         );
         let rows: Vec<&(Case, Outcome)> = runs.iter().filter(|(c, _)| c.varies == g).collect();
         for (c, o) in &rows {
             let (_, unit) = c.problem.quantity();
+            if !o.measured.is_finite() {
+                let _ = writeln!(
+                    md,
+                    "| {} | {} | — | **stopped: diverged** | — | — | — |",
+                    c.problem.title(),
+                    setting_of(c)
+                );
+                continue;
+            }
             let _ = writeln!(
                 md,
                 "| {} | {} | {:.4} {unit} | {:.4} {unit} | {:+.3} % | {:.2} | {} |",
@@ -142,12 +168,67 @@ pub fn markdown(runs: &[(Case, Outcome)], command: &str, machine: &str, plot: &s
             }
         }
     }
+}
+
+/// The examples' report: each run against the finest run of its sweep.
+pub fn examples_markdown(
+    runs: &[(Case, Outcome)],
+    quick: bool,
+    command: &str,
+    machine: &str,
+    plot: &str,
+) -> String {
+    let mut md = String::new();
+    // The base settings appear in every group but ran once.
+    let mut distinct: Vec<&(Case, Outcome)> = Vec::new();
+    for r in runs {
+        if !distinct
+            .iter()
+            .any(|d| d.0.problem == r.0.problem && d.0.settings == r.0.settings)
+        {
+            distinct.push(r);
+        }
+    }
+    let total: f64 = distinct.iter().map(|(_, o)| o.wall_seconds).sum();
+    let (demolition_end, shaking_end) = super::examples::durations(quick);
+    let b = super::examples::BASE;
+    let _ = writeln!(md, "# What accuracy costs in time: the two examples\n");
     let _ = writeln!(
         md,
-        "## Recommended defaults
-
-{RECOMMENDATION}"
+        "The bundled examples, with one modelling choice at a time varied around \
+         their own settings (safety factor {}, {} blocks per member, 8 + 8 \
+         moment-preserving lattices, the concrete impact law). They have no known \
+         answer: each run is compared with the finest run of its sweep (most blocks, \
+         smallest step, finest lattice; the constant impact law with e(v)). \
+         Error = measured / finest − 1; wall time covers model generation and the \
+         whole run (settling included). The reference problems with known answers \
+         are in [README.md](README.md).\n",
+        b.safety_factor, b.blocks_per_member
     );
+    let _ = writeln!(md, "Regenerate with\n\n```\n{command}\n```\n");
+    let _ = writeln!(
+        md,
+        "Machine: {machine}. {} distinct runs, {total:.0} s in all.\n",
+        distinct.len()
+    );
+    let _ = writeln!(md, "![error against wall time]({plot})\n");
+    let _ = writeln!(md, "## Examples\n");
+    let _ = writeln!(
+        md,
+        "* **demolition debris reach**: `models/demolition-6storey.toml` to its end \
+         ({}); measured: how far the debris lies beyond the front face, the \
+         toppling side.\n\
+         * **shaking-table peak drift**: `models/shaking-table-3storey.toml`, one \
+         level of its protocol on the undamaged frame (El Centro 1940 at PGA {} g, \
+         the first {} s of the time-scaled record); measured: the peak \
+         inter-storey drift ratio of any storey.\n",
+        demolition_end.map_or("8 s, collapse and settling of the debris".into(), |t| {
+            format!("cut short at {t} s: a check of the study, not a result")
+        }),
+        super::examples::SHAKING_LEVEL_G,
+        shaking_end,
+    );
+    tables(&mut md, runs, "finest run");
     md
 }
 
@@ -157,18 +238,25 @@ const RECOMMENDATION: &str = "\
   `blocks_per_beam`). It is the knee of both cantilever problems: deflection and \
   period fall within 1 % of beam theory, while 4 blocks leave 3–4 % and 16 \
   blocks cost four times as much for a few tenths of a percent. The free fall \
-  of a storey-removed frame converges already with 2 blocks: collapse \
-  kinematics are insensitive, so the large collapse scenes (the demolition, the \
-  benchmark) use 4 to halve the cost.
-* **Safety factor: 0.5.** Accuracy is flat over 0.1–1 (every problem within \
-  0.02 % of its finest run), so the knee by accuracy alone is 1; the step is \
-  chosen for stability instead: 0.5 keeps a factor of two below the bound the \
-  estimate proves, which contact stiffening and damping can eat into, at twice \
-  the cost of running at the bound (which the stability suite shows holds for \
-  10⁵ steps of an elastic frame).
+  of a storey-removed frame converges already with 2 blocks, but the examples \
+  ([examples.md](examples.md)) show that a collapse's outcome does not: the \
+  demolition's debris reach is 31 % longer with 4 blocks than with 8, and the \
+  shaking table's peak drift 3 % larger. The bundled examples and the benchmark \
+  keep 4 blocks to stay affordable; a debris-field prediction should use the \
+  default 8.
+* **Safety factor: 0.5.** For the reference problems accuracy is flat over \
+  0.1–1 where they run (within 0.02 % of their finest run); the examples are not: \
+  at 1 the shaking table's peak drift is 4.8 % below its run at 0.25 and the \
+  demolition's reach 2.7 % short, at 0.5 they are within 0.25 % and 1.6 %. \
+  0.5 is the shaking table's knee, and it keeps a factor of two below the bound \
+  the estimate proves, which impacts and damping can eat into: at 1 the \
+  storey-removed frame diverges during its fall (stopped by the divergence \
+  guard, shown as such above).
 * **Lattice: the paper's 8 + 8 springs, moment-preserving.** Refining the \
-  lattice changes nothing once the springs preserve the section's moment of \
-  inertia; centroid placement needs refinement 4 to come near it.
+  lattice changes nothing for the elastic cantilever once the springs preserve \
+  the section's moment of inertia; centroid placement needs refinement 4 to \
+  come near it. In the examples refinement 2 moves the results by 1–3 %, less \
+  than the blocks per member and at 1.0–1.6 times the cost.
 * **Impact law: the velocity-dependent concrete e(v).** Both laws reproduce \
   their own rebound to about 1 %; the choice between them is physical, not \
   numerical, and e(v) is the one fitted to concrete drop tests.
