@@ -17,6 +17,10 @@ pub struct VerletList {
     /// Poses at the last rebuild.
     position: Vec<Vector3<f64>>,
     orientation: Vec<UnitQuaternion<f64>>,
+    /// How far each block may move (plus its travel in a step) before the list
+    /// is stale: the skin, or four times its travel at the rebuild if that is more,
+    /// so a block faster than a skin per step is still covered.
+    reach: Vec<f64>,
     grown: Vec<Aabb>,
     valid: bool,
     /// Rebuilds so far.
@@ -44,7 +48,7 @@ impl VerletList {
         accept: impl Fn(usize, usize) -> bool,
         out: &mut Vec<(u32, u32)>,
     ) {
-        if !self.valid || self.moved_beyond(blocks, travel, skin) {
+        if !self.valid || self.moved_beyond(blocks, travel) {
             self.rebuild(blocks, aabbs, travel, skin, &include);
         }
         out.clear();
@@ -55,12 +59,12 @@ impl VerletList {
     }
 
     /// Whether some block's points may have moved, since the rebuild, plus the
-    /// distance it can travel in this step, by more than the skin.
-    fn moved_beyond(&self, blocks: &BlockSet, travel: &[f64], skin: f64) -> bool {
+    /// distance it can travel in this step, by more than its reach.
+    fn moved_beyond(&self, blocks: &BlockSet, travel: &[f64]) -> bool {
         (0..blocks.len()).any(|i| {
             let shift = (blocks.position[i] - self.position[i]).norm();
             let turn = self.orientation[i].angle_to(&blocks.orientation[i]);
-            shift + turn * blocks.half_extents[i].norm() + travel[i] > skin
+            shift + turn * blocks.half_extents[i].norm() + travel[i] > self.reach[i]
         })
     }
 
@@ -72,16 +76,24 @@ impl VerletList {
         skin: f64,
         include: &impl Fn(usize) -> bool,
     ) {
-        // The boxes without this step's travel, grown by the skin: any box the block
-        // can occupy before the next rebuild lies inside.
+        // The boxes without this step's travel, grown by the reach: any box the
+        // block can occupy before the next rebuild lies inside.
+        self.reach.clear();
+        self.reach.extend(travel.iter().map(|&t| skin.max(4.0 * t)));
         self.grown.clear();
-        self.grown.extend(aabbs.iter().zip(travel).map(|(b, &t)| {
-            let grow = Vector3::repeat(skin - t);
-            Aabb {
-                min: b.min - grow,
-                max: b.max + grow,
-            }
-        }));
+        self.grown.extend(
+            aabbs
+                .iter()
+                .zip(travel)
+                .zip(&self.reach)
+                .map(|((b, &t), &r)| {
+                    let grow = Vector3::repeat(r - t);
+                    Aabb {
+                        min: b.min - grow,
+                        max: b.max + grow,
+                    }
+                }),
+        );
         let kin = &blocks.kinematic;
         self.broad.find_pairs(
             &self.grown,
@@ -104,9 +116,9 @@ mod tests {
     use crate::model::BlockInfo;
     use crate::record::MemberKind;
 
-    /// Blocks drifting and tumbling through one another: on every step the list
-    /// gives exactly the pairs a fresh broad phase finds, while rebuilding on only
-    /// some of the steps.
+    /// Blocks drifting and tumbling through one another, some faster than a skin
+    /// per step: on every step the list gives exactly the pairs a fresh broad
+    /// phase finds, while rebuilding on only some of the steps.
     #[test]
     #[allow(clippy::needless_range_loop)] // structure-of-arrays blocks
     fn reused_pairs_are_the_fresh_broad_phase_pairs() {
@@ -129,7 +141,9 @@ mod tests {
             let c = Vector3::new(rnd() * 12.0, rnd() * 12.0, rnd() * 4.0);
             let h = Vector3::new(0.3 + 0.2 * rnd(), 0.25, 0.6 + 0.4 * rnd());
             blocks.push(c, h, 100.0, k % 50 == 0, info);
-            velocity.push(Vector3::new(rnd(), rnd(), rnd()) * 2.0);
+            // A few faster than a skin per step.
+            let speed = if k % 23 == 0 { 40.0 } else { 2.0 };
+            velocity.push(Vector3::new(rnd(), rnd(), rnd()) * speed);
         }
         let n = blocks.len();
         let (dt, skin) = (2e-3, 0.05);
