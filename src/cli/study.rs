@@ -89,9 +89,7 @@ fn accuracy(args: AccuracyArgs) -> anyhow::Result<ExitCode> {
     let mut runs: Vec<(Case, Outcome)> = Vec::with_capacity(cases.len());
     for (k, case) in cases.iter().enumerate() {
         // A setting that two groups share (the base) runs once.
-        let done = runs
-            .iter()
-            .find(|(c, _)| c.problem == case.problem && c.settings == case.settings);
+        let done = runs.iter().find(|(c, _)| c.same_run(case));
         let o = match done {
             Some((_, o)) => *o,
             None => match case.problem.run(&case.settings, &source) {

@@ -353,6 +353,12 @@ impl Simulation {
                 )));
             }
         }
+        if let Some(msg) = diverged(&self.world) {
+            return Err(StageError(format!(
+                "non-finite state at t = {:.6} s, end of the step: {msg}",
+                self.world.time
+            )));
+        }
         self.refresh_step();
         Ok(())
     }
@@ -551,8 +557,23 @@ fn ground_motion(
 /// a hundredth of it, and a run blowing up passes it long before it overflows.
 pub const DIVERGED_SPEED: f64 = 1e4;
 
-/// First non-finite (or diverged) block quantity, described; `None` when all is
-/// well.
+/// The first block faster than [`DIVERGED_SPEED`], described; checked once a
+/// step (a run blowing up takes many steps to get there, not one stage).
+fn diverged(w: &World) -> Option<String> {
+    let b = &w.blocks;
+    let i = b
+        .velocity
+        .iter()
+        .position(|v| v.norm_squared() > DIVERGED_SPEED * DIVERGED_SPEED)?;
+    Some(format!(
+        "{} has diverged: it moves at {:.3e} m/s (velocity {:?})",
+        w.describe_block(i),
+        b.velocity[i].norm(),
+        b.velocity[i]
+    ))
+}
+
+/// First non-finite block quantity, described; `None` when all is finite.
 fn non_finite(w: &World) -> Option<String> {
     let b = &w.blocks;
     if [
@@ -565,18 +586,7 @@ fn non_finite(w: &World) -> Option<String> {
     .into_iter()
     .all(|v| all_finite(v))
     {
-        return b
-            .velocity
-            .iter()
-            .position(|v| v.norm_squared() > DIVERGED_SPEED * DIVERGED_SPEED)
-            .map(|i| {
-                format!(
-                    "{} has diverged: it moves at {:.3e} m/s (velocity {:?})",
-                    w.describe_block(i),
-                    b.velocity[i].norm(),
-                    b.velocity[i]
-                )
-            });
+        return None;
     }
     for i in 0..b.len() {
         for (what, v) in [

@@ -49,31 +49,27 @@ pub fn knee<'a>(runs: &[&'a (Case, Outcome)]) -> Option<&'a (Case, Outcome)> {
 /// `plot` is the picture's file name beside it.
 pub fn markdown(runs: &[(Case, Outcome)], command: &str, machine: &str, plot: &str) -> String {
     let mut md = String::new();
-    let total: f64 = runs
-        .iter()
-        .map(|(_, o)| o.wall_seconds)
-        .filter(|t| t.is_finite())
-        .sum();
-    let _ = writeln!(md, "# What accuracy costs in time\n");
-    let _ = writeln!(
-        md,
+    let intro = format!(
         "Reference problems with known answers, run through the whole pipeline \
          (scene -> model -> simulation) while one modelling choice at a time is \
          varied around the engine's defaults (safety factor {}, {} blocks per \
          member, the paper's 8 + 8 lattices, moment-preserving placement, the \
          concrete impact law e(v)). Error = measured / expected − 1; wall time \
          covers model generation and the whole run (settling included). The two \
-         examples, against their finest runs, are in [examples.md](examples.md).\n",
+         examples, against their finest runs, are in [examples.md](examples.md).",
         super::Settings::DEFAULT.safety_factor,
         super::Settings::DEFAULT.blocks_per_member
     );
-    let _ = writeln!(md, "Regenerate with\n\n```\n{command}\n```\n");
-    let _ = writeln!(
-        md,
-        "Machine: {machine}. {} runs, {total:.0} s in all.\n",
-        runs.len()
+    let all: Vec<&(Case, Outcome)> = runs.iter().collect();
+    opening(
+        &mut md,
+        "What accuracy costs in time",
+        &intro,
+        command,
+        machine,
+        (&all, "runs"),
+        plot,
     );
-    let _ = writeln!(md, "![error against wall time]({plot})\n");
     let _ = writeln!(md, "## Problems\n");
     let _ = writeln!(
         md,
@@ -102,6 +98,33 @@ pub fn markdown(runs: &[(Case, Outcome)], command: &str, machine: &str, plot: &s
 {RECOMMENDATION}"
     );
     md
+}
+
+/// The opening both reports share: title, introduction, the command that
+/// regenerates it, the machine, how many runs (`noun`) took how long, the plot.
+fn opening(
+    md: &mut String,
+    title: &str,
+    intro: &str,
+    command: &str,
+    machine: &str,
+    (runs, noun): (&[&(Case, Outcome)], &str),
+    plot: &str,
+) {
+    let total: f64 = runs
+        .iter()
+        .map(|(_, o)| o.wall_seconds)
+        .filter(|t| t.is_finite())
+        .sum();
+    let _ = writeln!(md, "# {title}\n");
+    let _ = writeln!(md, "{intro}\n");
+    let _ = writeln!(md, "Regenerate with\n\n```\n{command}\n```\n");
+    let _ = writeln!(
+        md,
+        "Machine: {machine}. {} {noun}, {total:.0} s in all.\n",
+        runs.len()
+    );
+    let _ = writeln!(md, "![error against wall time]({plot})\n");
 }
 
 /// One table per swept choice, with the knee of each problem's curve.
@@ -182,19 +205,13 @@ pub fn examples_markdown(
     // The base settings appear in every group but ran once.
     let mut distinct: Vec<&(Case, Outcome)> = Vec::new();
     for r in runs {
-        if !distinct
-            .iter()
-            .any(|d| d.0.problem == r.0.problem && d.0.settings == r.0.settings)
-        {
+        if !distinct.iter().any(|d| d.0.same_run(&r.0)) {
             distinct.push(r);
         }
     }
-    let total: f64 = distinct.iter().map(|(_, o)| o.wall_seconds).sum();
     let (demolition_end, shaking_end) = super::examples::durations(quick);
     let b = super::examples::BASE;
-    let _ = writeln!(md, "# What accuracy costs in time: the two examples\n");
-    let _ = writeln!(
-        md,
+    let intro = format!(
         "The bundled examples, with one modelling choice at a time varied around \
          their own settings (safety factor {}, {} blocks per member, 8 + 8 \
          moment-preserving lattices, the concrete impact law). They have no known \
@@ -202,16 +219,18 @@ pub fn examples_markdown(
          smallest step, finest lattice; the constant impact law with e(v)). \
          Error = measured / finest − 1; wall time covers model generation and the \
          whole run (settling included). The reference problems with known answers \
-         are in [README.md](README.md).\n",
+         are in [README.md](README.md).",
         b.safety_factor, b.blocks_per_member
     );
-    let _ = writeln!(md, "Regenerate with\n\n```\n{command}\n```\n");
-    let _ = writeln!(
-        md,
-        "Machine: {machine}. {} distinct runs, {total:.0} s in all.\n",
-        distinct.len()
+    opening(
+        &mut md,
+        "What accuracy costs in time: the two examples",
+        &intro,
+        command,
+        machine,
+        (&distinct, "distinct runs"),
+        plot,
     );
-    let _ = writeln!(md, "![error against wall time]({plot})\n");
     let _ = writeln!(md, "## Examples\n");
     let _ = writeln!(
         md,

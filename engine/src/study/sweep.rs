@@ -22,6 +22,14 @@ pub struct Case {
     pub settings: Settings,
 }
 
+impl Case {
+    /// Whether `other` is the same run (problem and settings), as the base
+    /// settings are in every group of a sweep.
+    pub fn same_run(&self, other: &Case) -> bool {
+        self.problem == other.problem && self.settings == other.settings
+    }
+}
+
 /// The cases of a sweep, in report order (the defaults' run appears once per group).
 pub fn cases(sweep: Sweep) -> Vec<Case> {
     let d = Settings::DEFAULT;

@@ -80,6 +80,20 @@ fn turn<const K: usize>(q: &mut Quaternion<f64>, body: &mut Vector3<f64>, rate: 
     body[j] = ca * bj - sa * bi;
 }
 
+/// `v += F/m h`, `L += τ h`: half a kick of `h = Δt/2`.
+#[inline(always)]
+fn half_kick(
+    v: &mut Vector3<f64>,
+    l: &mut Vector3<f64>,
+    f: &Vector3<f64>,
+    t: &Vector3<f64>,
+    inv_mass: f64,
+    h: f64,
+) {
+    *v += f * (inv_mass * h);
+    *l += t * h;
+}
+
 /// First half kick (`v += F/m Δt/2`, `L += τ Δt/2`), then drift of positions and
 /// orientations, for the dynamic blocks, in one parallel pass; clears forces for
 /// the force stages.
@@ -117,8 +131,7 @@ impl Stage for Drift {
             .for_each(
                 |((x, q, r, v, l, om), (f, t, im, inertia, ii, &kin, &gone))| {
                     if !(kin || gone) {
-                        *v += *f * (im * h);
-                        *l += *t * h;
+                        half_kick(v, l, f, t, *im, h);
                         *x += *v * dt;
                         *q = free_rotation(*q, l, inertia, dt);
                         *r = q.to_rotation_matrix().into_inner();
@@ -161,8 +174,7 @@ impl Stage for Kick {
             .with_min_len(CHUNK)
             .for_each(|(v, l, om, f, t, im, r, ii, &kin, &gone)| {
                 if !(kin || gone) {
-                    *v += *f * (im * h);
-                    *l += *t * h;
+                    half_kick(v, l, f, t, *im, h);
                     *om = angular_velocity(r, l, ii);
                 }
             });
