@@ -12,3 +12,5 @@ mkdir -p out
 ./target/release/rubble render "out/$stem.h5" --time 0 --out "out/$stem-start.png"
 ./target/release/rubble render "out/$stem.h5" --out "out/$stem.png"
 echo "recording out/$stem.h5; pictures out/$stem-start.png (t = 0), out/$stem.png (end)"
+echo "the rubble command is ./target/release/rubble (or put it on PATH: cargo install --path .);"
+echo "try: ./target/release/rubble view out/$stem.h5    ./target/release/rubble --help"

@@ -3,6 +3,18 @@
 # Safe to run repeatedly; needs root (or sudo) only the first time.
 set -euo pipefail
 
+# The Rust toolchain: rubble is edition 2024 and needs cargo >= 1.85, newer than
+# Debian 12's packaged one (1.63); it comes from rustup.
+if ! command -v cargo >/dev/null 2>&1; then
+    echo "rubble setup: cargo not found. Install Rust >= 1.85 with rustup" >&2
+    exit 1
+fi
+cargo_version=$(cargo --version | awk '{print $2}')
+if [ "$(printf '%s\n1.85.0\n' "$cargo_version" | sort -V | head -n 1)" != "1.85.0" ]; then
+    echo "rubble setup: cargo $cargo_version is too old; rubble needs >= 1.85 (rustup update)" >&2
+    exit 1
+fi
+
 need=()
 # HDF5 (recording format): the hdf5-metno crate links the system library.
 if ! { [ -f /usr/include/hdf5/serial/hdf5.h ] || [ -f /usr/include/hdf5.h ]; }; then
