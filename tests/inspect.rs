@@ -85,6 +85,7 @@ fn frame(k: usize) -> Frame {
         spring_states: vec![0; 6],
         energies: Energies::default(),
         counters: Counters::default(),
+        balance_error: 0.0,
     }
 }
 

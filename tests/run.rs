@@ -40,12 +40,14 @@ fn run_writes_a_recording_with_settling_frames_and_a_summary() {
         times[0] < 0.0,
         "the settling phase is recorded at negative times"
     );
-    assert!((times[times.len() - 1] - 1.0).abs() < 1e-9);
+    let summary = rec.summary().expect("finished run has a summary");
+    // Frames carry the true time of the step nearest their instant: the step
+    // is never shortened to land on one.
+    assert!((times[times.len() - 1] - 1.0).abs() <= 0.5 * summary.time_step);
     assert!(
-        times.iter().any(|&t| t.abs() < 1e-12),
+        times.iter().any(|&t| t == 0.0),
         "the settled state at t = 0 is a frame"
     );
-    let summary = rec.summary().expect("finished run has a summary");
     assert_eq!(summary.status, RunStatus::Completed);
     assert!(
         summary

@@ -115,6 +115,7 @@ fn frame(header: &RecordingHeader, k: usize, seed: &mut u64) -> Frame {
         spring_states: (0..s).map(|j| u8::from(j * 2000 < k * s) * 4).collect(),
         energies: Energies::from_array([t; 8]),
         counters: Counters::default(),
+        balance_error: 1e-6 * t,
     }
 }
 

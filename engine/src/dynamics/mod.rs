@@ -1,3 +1,4 @@
 //! Stability of the explicit integration.
 
+pub mod spectrum;
 pub mod timestep;

@@ -5,7 +5,13 @@ pub mod stage;
 pub mod stages;
 pub mod world;
 
+mod balance;
+mod clock;
 mod output;
+mod run_limits;
+
+pub use balance::BALANCE_LIMIT;
+pub use run_limits::{MAX_FRAMES, MAX_STEPS};
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -54,9 +60,11 @@ pub struct Simulation {
     settling: Option<Settling>,
     estimate: StepEstimate,
     steps_since_estimate: u64,
-    /// Step chosen from the estimate; the loop shortens single steps to land on
-    /// output instants.
+    /// Step chosen from the estimate; constant between re-estimates (output
+    /// never changes it, see `clock`).
     nominal_dt: f64,
+    /// Whether springs can fail (and so dissipate by damage), for the balance.
+    spring_failure: bool,
     output: output::Output,
     tracker: crate::metrics::Tracker,
     footprint: crate::metrics::Footprint,
@@ -179,6 +187,7 @@ impl Simulation {
             estimate,
             steps_since_estimate: 0,
             nominal_dt: 0.0,
+            spring_failure: fx.spring_failure,
             output: output::Output::default(),
             tracker: crate::metrics::Tracker::default(),
             footprint,
@@ -188,6 +197,8 @@ impl Simulation {
         };
         sim.nominal_dt = sim.choose_step()?;
         sim.world.dt = sim.nominal_dt;
+        let settling = sim.settling.map_or(0.0, |s| s.duration);
+        run_limits::check(scene, sim.nominal_dt, settling)?;
         Ok(sim)
     }
 
@@ -305,7 +316,7 @@ impl Simulation {
     fn choose_step(&self) -> Result<f64, SceneError> {
         let crit = self.estimate.critical;
         match &self.time_step {
-            TimeStep::SafetyFactor(sf) => Ok((crit * sf).min(MAX_STEP).min(self.output_interval)),
+            TimeStep::SafetyFactor(sf) => Ok((crit * sf).min(MAX_STEP)),
             TimeStep::Fixed { step, origin } => {
                 if *step > crit * (1.0 + 1e-12) {
                     let who = self
@@ -326,6 +337,10 @@ impl Simulation {
 
     /// Re-estimates the step after springs broke (the larger step of a softer
     /// model is always safe to keep, so this runs at most every 100 steps).
+    /// The change falls between two whole steps, where positions and velocities
+    /// are in step: the next step's two half kicks both use the new length, so
+    /// the scheme stays velocity Verlet. Growth is capped at the output interval
+    /// so that every output instant still has its own step.
     fn refresh_step(&mut self) {
         self.steps_since_estimate += 1;
         if !self.world.topology_changed || self.steps_since_estimate < 100 {
@@ -338,6 +353,7 @@ impl Simulation {
             self.nominal_dt = (self.estimate.critical * sf)
                 .min(MAX_STEP)
                 .min(self.output_interval);
+            self.world.dt = self.nominal_dt;
         }
     }
 
@@ -373,17 +389,21 @@ impl Simulation {
         progress: &mut dyn FnMut(&Progress),
     ) -> RunSummary {
         let wall = Instant::now();
-        let start_time = -self.settling.map_or(0.0, |s| s.duration);
+        // Settling is a whole number of steps ending on t = 0 (see `clock`).
+        let start_time = self.settling.map_or(0.0, |s| {
+            -(clock::settling_steps(s.duration, self.nominal_dt) as f64) * self.nominal_dt
+        });
         self.world.time = start_time;
+        self.world.dt = self.nominal_dt;
         let mut status = RunStatus::Completed;
         let mut min_dt = self.nominal_dt;
         let mut last_progress = Instant::now();
-        let mut next_output = start_time;
+        let mut schedule = clock::Schedule::new(start_time, self.output_interval);
         if let Some(s) = self.settling {
             self.world.phase = Phase::Settling;
             self.world.settling_damping = s.damping;
         }
-        self.output.begin(&mut self.world);
+        self.output.begin(&mut self.world, self.spring_failure);
         let mut main_started = self.settling.is_none();
         loop {
             // Settling: ramp the static loads, then hand over at t = 0.
@@ -394,19 +414,21 @@ impl Simulation {
                 } else {
                     1.0
                 };
-                if self.world.time >= -1e-12 {
+                // The step nearest t = 0: the last of settling's whole steps
+                // (or, had a re-estimate changed the step, within half a step).
+                if clock::reached(self.world.time, 0.0, self.world.dt) {
                     main_started = true;
                     self.world.phase = Phase::Main;
                     self.world.settling_damping = 0.0;
                     self.world.load_scale = 1.0;
                     self.world.time = 0.0;
                     self.output.start_main(&mut self.world);
-                    next_output = 0.0;
+                    schedule = clock::Schedule::new(0.0, self.output_interval);
                 }
             } else if !main_started {
                 main_started = true;
             }
-            if self.world.time >= next_output - 1e-9 * self.output_interval {
+            if schedule.due(self.world.time, self.world.dt) {
                 self.tracker.observe(&self.world);
                 match self.output.emit(&mut self.world, sinks) {
                     Ok(()) => {}
@@ -424,9 +446,13 @@ impl Simulation {
                         break;
                     }
                 }
-                next_output += self.output_interval;
+                schedule.advance(self.world.time, self.world.dt);
+                if let Some(message) = self.output.balance_failure(self.world.time) {
+                    status = RunStatus::NonFinite { message };
+                    break;
+                }
             }
-            if self.world.time >= self.end_time - 1e-9 * self.output_interval {
+            if main_started && clock::reached(self.world.time, self.end_time, self.world.dt) {
                 break;
             }
             if stop.load(Ordering::Relaxed) || self.poll_commands() == Flow::Stop {
@@ -435,17 +461,6 @@ impl Simulation {
                 };
                 break;
             }
-            // Land exactly on output instants and on t = 0.
-            let mut target = next_output.min(self.end_time);
-            if self.world.time < 0.0 {
-                target = target.min(0.0);
-            }
-            let gap = target - self.world.time;
-            self.world.dt = if gap > 0.0 {
-                self.nominal_dt.min(gap)
-            } else {
-                self.nominal_dt
-            };
             min_dt = min_dt.min(self.nominal_dt);
             let r = self.step();
             if let Err(e) = r {
@@ -461,6 +476,8 @@ impl Simulation {
             }
         }
         progress(&self.progress(start_time, wall));
+        // The balance at the state the run stopped in, whatever the stop.
+        self.output.check_balance(&mut self.world);
         self.tracker.observe(&self.world);
         let collapse = crate::metrics::CollapseReport::compute(
             &self.world,

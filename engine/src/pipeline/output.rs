@@ -1,19 +1,16 @@
 //! Output instants: frames for the sinks, the energy reference at t = 0 and the
-//! running balance error.
+//! energy balance checked at each of them (`balance`).
 
 use std::time::{Duration, Instant};
 
+use super::balance::Balance;
 use super::world::World;
 use crate::record::{BlockState, Frame, FrameSink, SinkError, SpringState, StageTiming};
 
 #[derive(Default)]
 pub struct Output {
-    /// Balance at t = 0, and the largest drift from it and energy scale since.
-    balance_ref: f64,
-    bond_work_ref: f64,
-    max_drift: f64,
-    max_scale: f64,
-    main: bool,
+    /// The energy balance, from the start of the run.
+    balance: Balance,
     elapsed: Duration,
     calls: u64,
     /// Springs each block had at the start, for its damage fraction.
@@ -21,7 +18,7 @@ pub struct Output {
 }
 
 impl Output {
-    pub fn begin(&mut self, w: &mut World) {
+    pub fn begin(&mut self, w: &mut World, spring_failure: bool) {
         self.springs_of_block = (0..w.blocks.len())
             .map(|b| {
                 w.adjacency
@@ -32,24 +29,22 @@ impl Output {
             })
             .collect();
         w.reference_position = w.blocks.position.clone();
-        self.main = false;
+        self.update_energies(w);
+        self.balance = Balance::begin(w, spring_failure);
     }
 
     /// t = 0: the settled state becomes the energy reference; settling's
     /// artificial damping and ramped loads are not part of the balance.
     pub fn start_main(&mut self, w: &mut World) {
+        self.update_energies(w);
+        self.balance.hand_over(w);
         let e = &mut w.energies;
         e.damping = 0.0;
         e.input_work = 0.0;
         e.impact = 0.0;
         e.friction = 0.0;
         w.reference_position = w.blocks.position.clone();
-        self.main = true;
         self.update_energies(w);
-        self.balance_ref = w.energies.balance();
-        self.bond_work_ref = w.energies.bond_work;
-        self.max_drift = 0.0;
-        self.max_scale = 0.0;
     }
 
     fn update_energies(&mut self, w: &mut World) {
@@ -57,13 +52,21 @@ impl Output {
         w.energies.potential = w.potential_energy();
     }
 
-    /// Largest balance drift over the main phase relative to the energy scale.
+    /// Largest balance error over the run, relative (see `balance`).
     pub fn energy_error(&self) -> f64 {
-        if self.max_scale > 0.0 {
-            self.max_drift / self.max_scale
-        } else {
-            0.0
-        }
+        self.balance.worst()
+    }
+
+    /// The message of a run to stop, when the last check found the balance broken.
+    pub fn balance_failure(&self, time: f64) -> Option<String> {
+        self.balance.failure(time)
+    }
+
+    /// Checks the balance at the state of `w` without recording a frame (the
+    /// state a run stopped in).
+    pub fn check_balance(&mut self, w: &mut World) {
+        self.update_energies(w);
+        self.balance.check(w);
     }
 
     pub fn emit(
@@ -73,21 +76,9 @@ impl Output {
     ) -> Result<(), SinkError> {
         let t0 = Instant::now();
         self.update_energies(w);
-        if self.main {
-            let e = &w.energies;
-            let drift = (e.balance() - self.balance_ref).abs();
-            let scale = e.kinetic
-                + e.strain
-                + e.potential.abs()
-                + (e.bond_work - self.bond_work_ref).abs()
-                + e.damping
-                + e.impact
-                + e.friction
-                + e.input_work.abs();
-            self.max_drift = self.max_drift.max(drift);
-            self.max_scale = self.max_scale.max(scale);
-        }
-        let frame = self.frame(w);
+        let balance_error = self.balance.check(w);
+        let mut frame = self.frame(w);
+        frame.balance_error = balance_error;
         self.flush_events(w, sinks)?;
         for s in sinks.iter_mut() {
             s.frame(frame.clone())?;
@@ -170,6 +161,7 @@ impl Output {
             spring_states,
             energies: w.energies,
             counters,
+            balance_error: 0.0,
         }
     }
 

@@ -54,6 +54,9 @@ pub struct World {
     pub contact_totals: crate::contact::ContactStats,
     /// Block positions the gravitational potential is measured from (t = 0).
     pub reference_position: Vec<Vector3<f64>>,
+    /// Elastic energy the springs held when a `cut` or `remove` took them away
+    /// [J], cumulative: released from the balance (`pipeline::balance`).
+    pub released_strain: f64,
 }
 
 impl World {
@@ -81,6 +84,7 @@ impl World {
             removed: vec![false; n],
             contact_totals: Default::default(),
             reference_position: Vec::new(),
+            released_strain: 0.0,
         }
     }
 

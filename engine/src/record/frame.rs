@@ -301,6 +301,10 @@ pub struct Frame {
     pub spring_states: Vec<u8>,
     pub energies: Energies,
     pub counters: Counters,
+    /// Energy balance error at this instant, relative to the largest energy
+    /// the run has held (positive: energy appeared); 0 in recordings made
+    /// before it was stored.
+    pub balance_error: f64,
 }
 
 /// What caused an event in the failure sequence.

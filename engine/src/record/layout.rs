@@ -71,6 +71,8 @@ pub const FRAME_BLOCK_STATE: &str = "frames/block_state";
 pub const FRAME_SPRING_STATES: &str = "frames/spring_states";
 pub const FRAME_ENERGIES: &str = "frames/energies";
 pub const FRAME_COUNTERS: &str = "frames/counters";
+/// Energy balance error per frame (relative); absent in older recordings.
+pub const FRAME_BALANCE_ERROR: &str = "frames/balance_error";
 /// Columns of `frames/counters`, in order.
 pub const COUNTER_NAMES: [&str; 3] = ["broken_springs", "separations", "contacts"];
 
@@ -142,6 +144,7 @@ pub struct GrowingDatasets {
     pub event_interface: Dataset,
     pub event_spring: Dataset,
     pub summary: SummaryDatasets,
+    pub balance_error: Dataset,
 }
 
 /// Handles of the summary datasets: empty until the run finishes, one row after
@@ -257,6 +260,8 @@ pub fn create_layout(file: &File, header: &RecordingHeader) -> hdf5::Result<Grow
     write_units(&energies, "J")?;
     let counters = growing::<u32>(&frames, "counters", &[3], SMALL)?;
     write_names_attr(&counters, ATTR_COLUMNS, &COUNTER_NAMES)?;
+    let balance_error = growing::<f64>(&frames, "balance_error", &[], SMALL)?;
+    write_units(&balance_error, "1")?;
 
     let event_time = growing::<f64>(&events, "time", &[], SMALL)?;
     write_units(&event_time, "s")?;
@@ -285,6 +290,7 @@ pub fn create_layout(file: &File, header: &RecordingHeader) -> hdf5::Result<Grow
         event_interface,
         event_spring,
         summary,
+        balance_error,
     })
 }
 

@@ -75,6 +75,8 @@ struct Growing {
     event_cause: Dataset,
     event_interface: Dataset,
     event_spring: Dataset,
+    /// `frames/balance_error`, absent in recordings made before it existed.
+    balance_error: Option<Dataset>,
 }
 
 impl Growing {
@@ -269,6 +271,10 @@ impl Recording {
                 separations,
                 contacts,
             },
+            balance_error: match &s.balance_error {
+                Some(ds) => self.row::<f64>(ds, index)?.first().copied().unwrap_or(0.0),
+                None => 0.0,
+            },
         })
     }
 
@@ -280,6 +286,16 @@ impl Recording {
             .chunks_exact(8)
             .map(|c| Energies::from_array(c.try_into().unwrap_or_default()))
             .collect())
+    }
+
+    /// Energy balance error of every frame (relative), in frame order; zeros
+    /// for a recording made before `frames/balance_error` existed.
+    pub fn balance_errors_all(&self) -> Result<Vec<f64>> {
+        let count = self.frame_count();
+        match &self.sets.balance_error {
+            Some(ds) => self.rows(ds, count),
+            None => Ok(vec![0.0; count]),
+        }
     }
 
     /// Counters of every frame, in frame order.
@@ -641,6 +657,10 @@ impl Reader<'_> {
             event_cause: open(l::EVENT_CAUSE, &[])?,
             event_interface: open(l::EVENT_INTERFACE, &[])?,
             event_spring: open(l::EVENT_SPRING, &[])?,
+            balance_error: match self.file.dataset(l::FRAME_BALANCE_ERROR) {
+                Ok(_) => Some(open(l::FRAME_BALANCE_ERROR, &[])?),
+                Err(_) => None,
+            },
         })
     }
 

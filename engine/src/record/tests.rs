@@ -81,6 +81,7 @@ pub(crate) fn sample_frame(header: &RecordingHeader, k: usize) -> Frame {
             separations: (k / 2) as u32,
             contacts: 3 * k as u32,
         },
+        balance_error: 1e-4 * k as f64 - 3e-4,
     }
 }
 
@@ -180,6 +181,8 @@ fn round_trip_keeps_every_field() {
     }
     let energies: Vec<Energies> = expected.iter().map(|f| f.energies).collect();
     assert_eq!(rec.energies_all().unwrap(), energies);
+    let balance: Vec<f64> = expected.iter().map(|f| f.balance_error).collect();
+    assert_eq!(rec.balance_errors_all().unwrap(), balance);
     let counters: Vec<Counters> = expected.iter().map(|f| f.counters).collect();
     assert_eq!(rec.counters_all().unwrap(), counters);
     assert_eq!(rec.events().unwrap(), sample_events(5));

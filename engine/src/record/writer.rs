@@ -295,6 +295,7 @@ impl FileWriter {
         let c = f.counters;
         let counters = [c.broken_springs, c.separations, c.contacts];
         put_rows(&s.counters, n, &[1, 3], &counters)?;
+        put_rows(&s.balance_error, n, &[1], &[f.balance_error])?;
         self.frames += 1;
         self.pending_times.push(f.time);
         Ok(())

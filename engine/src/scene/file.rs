@@ -69,6 +69,9 @@ pub struct RawDamping {
 pub struct RawTimeStep {
     pub safety_factor: Option<f64>,
     pub step_s: Option<f64>,
+    /// Raise the limits on the steps and frames of a run.
+    pub max_steps: Option<f64>,
+    pub max_frames: Option<f64>,
 }
 
 #[derive(Deserialize, Debug)]

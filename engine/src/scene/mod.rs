@@ -9,11 +9,15 @@ mod file;
 mod locate;
 mod material;
 mod section;
+mod time_checks;
 mod validate;
 
 pub use error::SceneError;
 pub use material::{ConcreteMaterial, SteelMaterial};
 pub use section::{Bar, Section, Stirrups};
+pub use time_checks::{
+    DEFAULT_MAX_FRAMES, DEFAULT_MAX_STEPS, MAX_END_TIME, MAX_SETTLING, MIN_SAFETY_FACTOR, RunLimits,
+};
 pub use validate::*;
 
 use std::path::Path;

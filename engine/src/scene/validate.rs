@@ -31,6 +31,8 @@ pub struct Scene {
     pub events: Vec<EventSpec>,
     pub ground_motion: Option<GroundMotionSpec>,
     pub contact: ContactSpec,
+    /// Limits on the run's steps and frames, and where the time keys are.
+    pub limits: super::time_checks::RunLimits,
 }
 
 /// Where a value came from in the scene file, so that checks made later (against
@@ -418,6 +420,20 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
         None
     };
 
+    let limits = super::time_checks::check(
+        &raw,
+        &|p: &[&str]| {
+            c.origin(
+                &p.iter()
+                    .map(|k| Seg::Key(k.to_string()))
+                    .collect::<Vec<_>>(),
+            )
+        },
+        end_time,
+        &time_step,
+        settling,
+    )?;
+
     let (concrete, steel) = materials(&c, &raw.materials)?;
     let (sections, section_names) = sections(&c, &raw.sections, &concrete, &steel)?;
     let frame = frame(&c, &raw.frame, &sections, &section_names)?;
@@ -537,6 +553,7 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
         events,
         ground_motion,
         contact,
+        limits,
     })
 }
 

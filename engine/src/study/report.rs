@@ -268,9 +268,9 @@ const RECOMMENDATION: &str = "\
   at 1 the shaking table's peak drift is 4.8 % below its run at 0.25 and the \
   demolition's reach 2.7 % short, at 0.5 they are within 0.25 % and 1.6 %. \
   0.5 is the shaking table's knee, and it keeps a factor of two below the bound \
-  the estimate proves, which impacts and damping can eat into: at 1 the \
-  storey-removed frame diverges during its fall (stopped by the divergence \
-  guard, shown as such above).
+  the estimate proves, which impacts and damping can eat into. (The \
+  storey-removed frame once diverged at 1: the run loop shortened steps onto \
+  output instants; at a constant step it runs, see docs/validation.md.)
 * **Lattice: the paper's 8 + 8 springs, moment-preserving.** Refining the \
   lattice changes nothing for the elastic cantilever once the springs preserve \
   the section's moment of inertia; centroid placement needs refinement 4 to \

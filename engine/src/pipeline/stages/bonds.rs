@@ -310,6 +310,7 @@ pub fn cut(w: &mut World, i: usize) {
     for k in 0..w.interfaces.spring_count[i] as usize {
         let s = i * stride + k;
         if !w.springs.state[s].is_removed() {
+            w.released_strain += stored_energy(&w.springs.law[s], w.springs.force[s]);
             w.springs.state[s] = SpringState::Fractured;
             w.springs.reported[s] = SpringState::Fractured;
             w.springs.force[s] = [0.0; 3];
@@ -318,6 +319,16 @@ pub fn cut(w: &mut World, i: usize) {
     }
     w.interfaces.alive[i] = 0;
     separate(w, i, EventCause::Removed);
+}
+
+/// Elastic energy a spring holds at force `f`, `½ fᵀ K₀⁻¹ f` (exact for the
+/// linear springs of `spring_failure = false`), for the energy balance.
+fn stored_energy(law: &SpringLaw, f: [f64; 3]) -> f64 {
+    let (kn, ks) = law.initial_stiffness();
+    if kn <= 0.0 || ks <= 0.0 {
+        return 0.0;
+    }
+    0.5 * (f[0] * f[0] / kn + (f[1] * f[1] + f[2] * f[2]) / ks)
 }
 
 /// True when the law of a slot is a real spring (not padding).

@@ -92,7 +92,12 @@ pub fn apply(w: &mut World, e: &Scheduled) {
         Action::Impulse(v) => {
             for &blk in &e.blocks {
                 if !w.blocks.kinematic[blk] && !w.removed[blk] {
+                    // The kick's kinetic energy is work put in, for the balance.
+                    let (m, before) = (w.blocks.mass[blk], w.blocks.velocity[blk]);
                     w.blocks.velocity[blk] += v;
+                    let after = w.blocks.velocity[blk];
+                    w.energies.input_work +=
+                        0.5 * m * (after.norm_squared() - before.norm_squared());
                 }
             }
         }

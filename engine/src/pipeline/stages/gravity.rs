@@ -1,8 +1,13 @@
 //! Gravity on every dynamic block, ramped in while settling.
 
 use crate::pipeline::stage::{Stage, StageError};
-use crate::pipeline::world::World;
+use crate::pipeline::world::{Phase, World};
 
+/// While settling the load is ramped, so it has no potential: its work over
+/// the step is booked as input for the energy balance. At this point of the
+/// step the velocities are the mid-step ones the drift used, so the step's
+/// displacement is `v Δt` exactly. In the main phase the gravitational
+/// potential stands for it.
 pub struct Gravity;
 
 impl Stage for Gravity {
@@ -12,12 +17,18 @@ impl Stage for Gravity {
 
     fn run(&mut self, w: &mut World) -> Result<(), StageError> {
         let g = w.gravity * w.load_scale;
+        let settling = w.phase == Phase::Settling;
+        let mut work = 0.0;
         let b = &mut w.blocks;
         for i in 0..b.len() {
             if !b.kinematic[i] {
                 b.force[i] += g * b.mass[i];
+                if settling && !w.removed[i] {
+                    work += b.mass[i] * g.dot(&b.velocity[i]);
+                }
             }
         }
+        w.energies.input_work += work * w.dt;
         Ok(())
     }
 }
