@@ -52,13 +52,13 @@ pub(super) fn check(
 ) -> Result<RunLimits, SceneError> {
     if end_time > MAX_END_TIME {
         return Err(origin(&["scene", "end_time_s"]).error(format!(
-            "end time {end_time} s is over the {MAX_END_TIME} s (one day) accepted"
+            "end time {end_time:e} s is over the {MAX_END_TIME} s (one day) accepted"
         )));
     }
     if let TimeStep::SafetyFactor(sf) = time_step {
         if *sf < MIN_SAFETY_FACTOR {
             return Err(origin(&["time_step", "safety_factor"]).error(format!(
-                "must be in [{MIN_SAFETY_FACTOR}, 1], got {sf}: a smaller factor only multiplies \
+                "must be in [{MIN_SAFETY_FACTOR}, 1], got {sf:e}: a smaller factor only multiplies \
                  the steps"
             )));
         }
@@ -66,7 +66,7 @@ pub(super) fn check(
     if let Some(s) = settling {
         if s.duration > MAX_SETTLING {
             return Err(origin(&["settling", "duration_s"]).error(format!(
-                "settling of {} s is over the {MAX_SETTLING} s accepted",
+                "settling of {:e} s is over the {MAX_SETTLING} s accepted",
                 s.duration
             )));
         }
