@@ -230,6 +230,7 @@ impl Recording {
             .into_iter()
             .chain(s.frame_data())
             .chain(s.event_data())
+            .chain(s.balance_error.as_ref())
         {
             ds.refresh().map_err(|e| self.hdf5(e))?;
         }
@@ -343,7 +344,8 @@ impl Recording {
         let count = s.time.shape()[0];
         let count = s
             .frame_data()
-            .iter()
+            .into_iter()
+            .chain(s.balance_error.as_ref())
             .fold(count, |n, d| n.min(d.shape()[0]));
         let have = self.times.len();
         if count > have {
