@@ -207,7 +207,6 @@ struct Drift {
     peaks: [f64; 2],
     /// Largest |balance error| the engine stored in the frames.
     engine: f64,
-    scale: f64,
 }
 
 /// Energy drift of a run with no gravity: kinetic + strain against the work
@@ -224,7 +223,6 @@ fn drift(frames: &[Frame]) -> Drift {
         halves: [0.0; 2],
         peaks: [0.0; 2],
         engine: 0.0,
-        scale,
     };
     for (k, f) in frames.iter().enumerate() {
         let e = f.energies.kinetic + f.energies.strain;

@@ -150,7 +150,7 @@ impl Balance {
         if rel.abs() > self.worst || rel.is_nan() {
             self.worst = rel.abs();
         }
-        self.exceeded = !(rel.abs() <= BALANCE_LIMIT);
+        self.exceeded = rel.is_nan() || rel.abs() > BALANCE_LIMIT;
         rel
     }
 

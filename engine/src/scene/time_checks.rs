@@ -55,21 +55,21 @@ pub(super) fn check(
             "end time {end_time:e} s is over the {MAX_END_TIME} s (one day) accepted"
         )));
     }
-    if let TimeStep::SafetyFactor(sf) = time_step {
-        if *sf < MIN_SAFETY_FACTOR {
-            return Err(origin(&["time_step", "safety_factor"]).error(format!(
-                "must be in [{MIN_SAFETY_FACTOR}, 1], got {sf:e}: a smaller factor only multiplies \
-                 the steps"
-            )));
-        }
+    if let TimeStep::SafetyFactor(sf) = time_step
+        && *sf < MIN_SAFETY_FACTOR
+    {
+        return Err(origin(&["time_step", "safety_factor"]).error(format!(
+            "must be in [{MIN_SAFETY_FACTOR}, 1], got {sf:e}: a smaller factor only multiplies \
+             the steps"
+        )));
     }
-    if let Some(s) = settling {
-        if s.duration > MAX_SETTLING {
-            return Err(origin(&["settling", "duration_s"]).error(format!(
-                "settling of {:e} s is over the {MAX_SETTLING} s accepted",
-                s.duration
-            )));
-        }
+    if let Some(s) = settling
+        && s.duration > MAX_SETTLING
+    {
+        return Err(origin(&["settling", "duration_s"]).error(format!(
+            "settling of {:e} s is over the {MAX_SETTLING} s accepted",
+            s.duration
+        )));
     }
     let limit = |v: Option<f64>, key: &str, default: f64| -> Result<f64, SceneError> {
         match v {
