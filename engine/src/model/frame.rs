@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 use super::build::{Axis, Builder};
 use super::{BlockInfo, Model};
 use crate::record::MemberKind;
-use crate::scene::{Division, Scene};
+use crate::scene::{Division, FrameSpec, Scene, Section};
 
 /// Builds the model of the scene's frame.
 pub fn generate(scene: &Scene) -> Model {
@@ -26,22 +26,7 @@ pub fn generate(scene: &Scene) -> Model {
     let sec = |i: usize| &scene.sections[i];
     let has_x = !f.bays_x.is_empty();
     let has_y = !f.bays_y.is_empty();
-    // Depth of the floor at level k (1-based): the deepest beam framing in.
-    let floor_depth: Vec<f64> = (1..=ns)
-        .map(|k| {
-            let mut d: f64 = 0.0;
-            if has_x {
-                d = d.max(sec(f.beam_x_section[k - 1]).h);
-            }
-            if has_y {
-                d = d.max(sec(f.beam_y_section[k - 1]).h);
-            }
-            if f.division == Division::SlabColumn && d == 0.0 {
-                d = f.slab_thickness;
-            }
-            d
-        })
-        .collect();
+    let floor_depth = floor_depths(f, &scene.sections);
     let density = |s: usize| sec(s).concrete.density;
     let col_plan = |k: usize| {
         let s = sec(f.column_section[k - 1]);
@@ -268,6 +253,29 @@ pub fn generate(scene: &Scene) -> Model {
         }
     }
     b.finish()
+}
+
+/// Depth of the floor at each level (level `k`, 1-based, at `k - 1`): the
+/// deepest beam framing in, or the slab in a slab-column frame without beams;
+/// zero where nothing spans (the columns run on). Shared with the scene checks
+/// so they test the very dimensions the blocks are built from.
+pub fn floor_depths(f: &FrameSpec, sections: &[Section]) -> Vec<f64> {
+    let (has_x, has_y) = (!f.bays_x.is_empty(), !f.bays_y.is_empty());
+    (0..f.storeys.len())
+        .map(|k| {
+            let mut d: f64 = 0.0;
+            if has_x {
+                d = d.max(sections[f.beam_x_section[k]].h);
+            }
+            if has_y {
+                d = d.max(sections[f.beam_y_section[k]].h);
+            }
+            if f.division == Division::SlabColumn && d == 0.0 {
+                d = f.slab_thickness;
+            }
+            d
+        })
+        .collect()
 }
 
 /// Mass of a solid cuboid of half-extents `half`.

@@ -79,6 +79,10 @@ pub fn cells(section: &Section, refinement: u32, placement: Placement) -> Vec<Ce
     };
     Rect(-bi, bi, -hi, hi).grid(ny, nz, &mut core);
 
+    // A section without cover (0 mm) has no shell: its cells would have no area,
+    // and a spring of no area has no stiffness and no strength (the Popovics
+    // exponent of its law would be 0/0), so none is made.
+    shell.retain(|r| r.area() > 0.0);
     let mut out = Vec::with_capacity(shell.len() + core.len());
     for (rects, kind) in [
         (shell, SpringKind::ConcreteShell),

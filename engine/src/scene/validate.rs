@@ -282,6 +282,9 @@ macro_rules! at {
 
 type R<T> = Result<T, SceneError>;
 
+/// Block sizes the frame's dimensions imply (zero or negative ones refused).
+mod geometry;
+
 impl Checker<'_> {
     fn origin(&self, p: &[Seg]) -> Origin {
         let (line, column) = offset_of(&self.doc, p)
@@ -421,6 +424,7 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
     let (concrete, steel) = materials(&c, &raw.materials)?;
     let (sections, section_names) = sections(&c, &raw.sections, &concrete, &steel)?;
     let frame = frame(&c, &raw.frame, &sections, &section_names)?;
+    geometry::check(&c, &frame, &sections)?;
 
     let m = &raw.model;
     let placement = match m.spring_placement.as_str() {
