@@ -137,9 +137,7 @@ impl Simulation {
             )));
         }
         if fx.mass_damping > 0.0 || scene.settling.is_some_and(|s| s.damping > 0.0) {
-            list.push(Box::new(stages::damping::MassDamping {
-                alpha: fx.mass_damping,
-            }));
+            list.push(Box::new(stages::damping::MassDamping::new(fx.mass_damping)));
         }
         list.push(Box::new(stages::integrate::Kick));
         // After the second half-kick: impacts on the velocities the next drift
