@@ -155,6 +155,8 @@ pub struct ContactSolver {
     /// Force and torque on each sleeper when it fell asleep.
     sleep_load: Vec<(Vector3<f64>, Vector3<f64>)>,
     island_still: Vec<f64>,
+    /// Ground velocity at the last step, to see the ground accelerate.
+    ground_velocity: Option<Vector3<f64>>,
 }
 
 fn pair_key(p: (u32, u32)) -> u64 {
@@ -216,6 +218,7 @@ impl ContactSolver {
         self.sleep_load
             .resize(n, (Vector3::zeros(), Vector3::zeros()));
         self.wake_disturbed(blocks, filter, dt);
+        self.wake_on_shaking(ground);
         self.held.clear();
         self.held.extend((0..n).map(|i| filter.has_bonds(i)));
         self.bounds(blocks, filter, dt);
@@ -732,6 +735,25 @@ impl ContactSolver {
                 self.asleep[i] = false;
                 self.still[i] = 0.0;
             }
+        }
+    }
+
+    /// Wakes every sleeper while the ground moves (faster than the sleep speed) or
+    /// its velocity changes by more than a tenth of it in a step, the same
+    /// threshold as a new force: a sleeper is held fixed in space, and a block
+    /// resting on a moving ground (or on blocks that rest on it) does not stay
+    /// put, it is carried, or it slides, rocks and overturns. Still-time counts
+    /// restart, so nothing falls asleep while the ground shakes.
+    fn wake_on_shaking(&mut self, ground: &GroundPlane) {
+        let previous = self.ground_velocity.replace(ground.velocity);
+        if !self.params.sleep {
+            return;
+        }
+        let limit = self.params.sleep_speed;
+        let change = previous.map_or(0.0, |v| (ground.velocity - v).norm());
+        if ground.velocity.norm() > limit || change > 0.1 * limit {
+            self.asleep.iter_mut().for_each(|a| *a = false);
+            self.still.iter_mut().for_each(|s| *s = 0.0);
         }
     }
 
