@@ -67,6 +67,7 @@ fn damped_storey_removed_frame_falls_at_g() {
     // α = 0.2 /s as in the bundled collapse scenes; 2 /s to make any drag plain.
     for alpha in [0.2, 2.0] {
         let a = mean_fall_acceleration(alpha);
+        println!("α = {alpha} /s: mean fall acceleration {a:.4} m/s² (g = {G})");
         assert!(
             (a - G).abs() < 0.01 * G,
             "α = {alpha} /s: mean acceleration {a:.4} m/s² against g = {G}"
@@ -138,6 +139,10 @@ column_section = "column"
     let omega = (omega_d * omega_d + 0.25 * alpha * alpha).sqrt();
     let zeta = alpha / (2.0 * omega);
     let expected = 2.0 * std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt();
+    println!(
+        "α = {alpha} /s: log decrement {measured:.5}, closed form {expected:.5} \
+         (T = {period:.4} s, ζ = {zeta:.4})"
+    );
     assert!(
         (measured - expected).abs() < 0.03 * expected,
         "log decrement {measured:.4} against {expected:.4} (T = {period:.4} s, ζ = {zeta:.4})"

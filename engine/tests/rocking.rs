@@ -130,4 +130,22 @@ fn resting_block_rocks_and_overturns_as_housner_says() {
         end > 1.2,
         "1.1 × {a_min:.3} m/s²: overturned (tilt {end:.3} rad)"
     );
+    // The simulated threshold, by bisection between the two.
+    let (mut lo, mut hi) = (0.9 * a_min, 1.1 * a_min);
+    for _ in 0..6 {
+        let mid = 0.5 * (lo + hi);
+        if rock(mid).2 > 1.2 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    println!(
+        "Housner minimum overturning pulse {a_min:.4} m/s² ({:.4} g) for {} s; \
+         simulated {:.4} m/s² ({:+.1} %)",
+        a_min / G,
+        PULSE_LENGTH,
+        0.5 * (lo + hi),
+        (0.5 * (lo + hi) / a_min - 1.0) * 100.0
+    );
 }

@@ -5,12 +5,21 @@
 //! into 4 corner pieces and 4 side strips (8 shell lattices), the core into a
 //! 4 x 2 grid with 4 along the longer side (8 core lattices). Refinement `r`
 //! splits each side strip into `r` pieces and the core into `4r x 2r`.
+//!
+//! The moment-preserving placement keeps the section's area and both second
+//! moments with every spring inside the section, because a spring's position
+//! is also where its strain — cracking, crushing — is evaluated: shell springs
+//! sit on the faces with re-weighted areas, core positions are scaled within
+//! the core.
+
+use nalgebra::{Matrix3, Vector3};
 
 use crate::record::SpringKind;
 use crate::scene::{Placement, Section};
 
-/// One lattice: its spring position (section coordinates, m), true area (m²) and
-/// whether it is shell or core.
+/// One lattice: its spring position (section coordinates, m), the area its
+/// spring stands for (m²; the lattice's own area except for re-weighted shell
+/// springs of the moment-preserving placement) and whether it is shell or core.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cell {
     pub y: f64,
@@ -84,25 +93,100 @@ pub fn cells(section: &Section, refinement: u32, placement: Placement) -> Vec<Ce
     // exponent of its law would be 0/0), so none is made.
     shell.retain(|r| r.area() > 0.0);
     let mut out = Vec::with_capacity(shell.len() + core.len());
-    for (rects, kind) in [
-        (shell, SpringKind::ConcreteShell),
-        (core, SpringKind::ConcreteCore),
-    ] {
-        let (sy, sz) = match placement {
-            Placement::Centroid => (1.0, 1.0),
-            Placement::MomentPreserving => moment_scale(&rects),
-        };
-        for rect in rects {
-            let (y, z) = rect.centre();
-            out.push(Cell {
-                y: y * sy,
-                z: z * sz,
-                area: rect.area(),
-                kind,
-            });
+    match placement {
+        Placement::Centroid => {
+            push_scaled(&shell, (1.0, 1.0), SpringKind::ConcreteShell, &mut out);
+            push_scaled(&core, (1.0, 1.0), SpringKind::ConcreteCore, &mut out);
+        }
+        Placement::MomentPreserving => {
+            match on_outline(&shell, b, h) {
+                Some(cells) => out.extend(cells),
+                None => push_scaled(
+                    &shell,
+                    moment_scale(&shell),
+                    SpringKind::ConcreteShell,
+                    &mut out,
+                ),
+            }
+            // Scaled core positions stay inside the core: the outermost of `n`
+            // equal cells moves from (1 − 1/n) to at most 0.78 of the half-width.
+            push_scaled(
+                &core,
+                moment_scale(&core),
+                SpringKind::ConcreteCore,
+                &mut out,
+            );
         }
     }
     out
+}
+
+/// Springs at the cell centroids scaled by `(sy, sz)` from the section centre.
+fn push_scaled(rects: &[Rect], (sy, sz): (f64, f64), kind: SpringKind, out: &mut Vec<Cell>) {
+    for rect in rects {
+        let (y, z) = rect.centre();
+        out.push(Cell {
+            y: y * sy,
+            z: z * sz,
+            area: rect.area(),
+            kind,
+        });
+    }
+}
+
+/// Shell springs on the section's outline, with areas that keep the shell's
+/// area and both second moments. Each cell's spring moves from its centroid to
+/// the face the cell lies on (corners to the corner), so the extreme fibres,
+/// where a section cracks first and crushes first, carry springs; the areas are
+/// `A (a + β y²/b² + γ z²/h²)` with `a, β, γ` solved from the three moments
+/// (symmetric in y and z, so the centroid stays at the centre). This is the
+/// lumping of Gauss–Lobatto fibre integration, which also puts points on the
+/// faces. `None` when a weight would not be positive; the caller then scales.
+fn on_outline(rects: &[Rect], b: f64, h: f64) -> Option<Vec<Cell>> {
+    if rects.is_empty() {
+        return Some(Vec::new());
+    }
+    let on = |lo: f64, hi: f64, face: f64, c: f64| {
+        if (lo.abs() - face).abs() < 1e-12 * face || (hi.abs() - face).abs() < 1e-12 * face {
+            face.copysign(c)
+        } else {
+            c
+        }
+    };
+    let points: Vec<(f64, f64, f64)> = rects
+        .iter()
+        .map(|r| {
+            let (y, z) = r.centre();
+            (on(r.0, r.1, b, y), on(r.2, r.3, h, z), r.area())
+        })
+        .collect();
+    let (mut area, mut iy, mut iz) = (0.0, 0.0, 0.0);
+    for r in rects {
+        let (sy, sz) = r.second_moments();
+        area += r.area();
+        iy += sy;
+        iz += sz;
+    }
+    let mut m = Matrix3::zeros();
+    for &(y, z, a) in &points {
+        let basis = Vector3::new(1.0, y * y / (b * b), z * z / (h * h));
+        let rows = Vector3::new(a, a * y * y, a * z * z);
+        m += rows * basis.transpose();
+    }
+    let coef = m.try_inverse()? * Vector3::new(area, iy, iz);
+    let cells: Vec<Cell> = points
+        .iter()
+        .map(|&(y, z, a)| Cell {
+            y,
+            z,
+            area: a * (coef.x + coef.y * y * y / (b * b) + coef.z * z * z / (h * h)),
+            kind: SpringKind::ConcreteShell,
+        })
+        .collect();
+    cells
+        .iter()
+        .all(|c| c.area.is_finite() && c.area > 0.0)
+        .then_some(cells)
 }
 
 /// Scale factors on spring positions that make the point springs of a part keep
@@ -208,6 +292,57 @@ mod tests {
                 (ry - 1.0).abs() < 1e-12 && (rz - 1.0).abs() < 1e-12,
                 "{b}x{h}: {ry} {rz}"
             );
+        }
+    }
+
+    /// Every spring of the default placement lies inside the section (shell
+    /// springs on the faces), with positive areas that keep the section's area
+    /// and both second moments, for slender and stocky sections and covers.
+    #[test]
+    fn moment_preserving_springs_lie_inside_the_section() {
+        for (b, h, c) in [
+            (0.4, 0.6, 0.03),
+            (0.5, 0.5, 0.03),
+            (0.25, 0.6, 0.05),
+            (0.6, 0.3, 0.03),
+            (0.1, 0.12, 0.01),
+            (0.3, 0.3, 0.1),
+        ] {
+            for r in 1..=4 {
+                let s = section(b, h, c);
+                let cells = cells(&s, r, Placement::MomentPreserving);
+                for cell in &cells {
+                    assert!(
+                        cell.y.abs() <= b / 2.0 + 1e-12 && cell.z.abs() <= h / 2.0 + 1e-12,
+                        "{b}x{h} c {c} r {r}: spring at ({}, {})",
+                        cell.y,
+                        cell.z
+                    );
+                    assert!(cell.area > 0.0);
+                }
+                let area: f64 = cells.iter().map(|c| c.area).sum();
+                assert!((area - b * h).abs() < 1e-12, "{area}");
+                let (ry, rz) = moment_ratio(&cells, &s);
+                assert!(
+                    (ry - 1.0).abs() < 1e-9 && (rz - 1.0).abs() < 1e-9,
+                    "{ry} {rz}"
+                );
+                // The extreme fibres carry springs.
+                let top = cells.iter().map(|c| c.z).fold(f64::MIN, f64::max);
+                assert!((top - h / 2.0).abs() < 1e-12, "top spring at {top}");
+            }
+        }
+    }
+
+    #[test]
+    fn zero_cover_gives_no_shell() {
+        let s = section(0.4, 0.6, 0.0);
+        for p in [Placement::Centroid, Placement::MomentPreserving] {
+            let cells = cells(&s, 1, p);
+            assert!(cells.iter().all(|c| c.kind == SpringKind::ConcreteCore));
+            assert_eq!(cells.len(), 8);
+            let area: f64 = cells.iter().map(|c| c.area).sum();
+            assert!((area - 0.24).abs() < 1e-12);
         }
     }
 
