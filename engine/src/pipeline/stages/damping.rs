@@ -32,6 +32,8 @@ pub struct MassDamping {
     /// Scratch: bonded piece of each block (union–find roots, then piece index).
     parent: Vec<u32>,
     pieces: Vec<Piece>,
+    /// Scratch: angular momentum and inertia of each piece about its centre.
+    spin: Vec<(Vector3<f64>, Matrix3<f64>)>,
 }
 
 impl MassDamping {
@@ -40,6 +42,7 @@ impl MassDamping {
             alpha,
             parent: Vec::new(),
             pieces: Vec::new(),
+            spin: Vec::new(),
         }
     }
 }
@@ -104,7 +107,9 @@ impl MassDamping {
             p.momentum /= p.mass;
         }
         // Angular momentum and inertia of the free pieces about their centres.
-        let mut ang = vec![(Vector3::<f64>::zeros(), Matrix3::<f64>::zeros()); n];
+        let ang = &mut self.spin;
+        ang.clear();
+        ang.resize(n, (Vector3::zeros(), Matrix3::zeros()));
         for i in 0..n {
             let p = &self.pieces[self.parent[i] as usize];
             if b.kinematic[i] || w.removed[i] || p.grounded {
@@ -118,7 +123,7 @@ impl MassDamping {
             *l += b.angular_momentum[i] + r.cross(&(b.velocity[i] - p.momentum)) * b.mass[i];
             *j += own + shift;
         }
-        for (p, (l, j)) in self.pieces.iter_mut().zip(ang) {
+        for (p, (l, j)) in self.pieces.iter_mut().zip(ang.iter()) {
             if !p.grounded && p.mass > 0.0 {
                 // Blocks have volume, so a piece's inertia is never singular.
                 p.spin = j.try_inverse().map_or(Vector3::zeros(), |ji| ji * l);
