@@ -6,8 +6,10 @@
 
 mod error;
 mod file;
+mod kind;
 mod locate;
 mod material;
+mod ranges;
 mod section;
 mod validate;
 
@@ -25,10 +27,12 @@ pub const DEFAULT_BLOCKS_PER_MEMBER: u32 = 8;
 
 /// Reads and validates a scene file.
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
+    let io = |message: String| SceneError::Io {
         file: path.display().to_string(),
-        message: e.to_string(),
-    })?;
+        message,
+    };
+    let bytes = std::fs::read(path).map_err(|e| io(e.to_string()))?;
+    let text = kind::scene_text(bytes).map_err(io)?;
     parse(&text, &path.display().to_string())
 }
 

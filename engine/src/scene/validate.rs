@@ -347,6 +347,7 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
         }))
     })?;
     let c = Checker { file, text, doc };
+    super::ranges::check(&raw, text, &|p, reason| c.err(p, reason))?;
 
     let end_time = c.positive(raw.scene.end_time_s, &at!["scene", "end_time_s"])?;
     let output_interval = c.positive(
