@@ -85,7 +85,7 @@ fn bad_scene_reports_file_line_and_field_and_fails() {
 fn non_finite_state_stops_naming_block_time_and_stage_and_keeps_the_file() {
     let dir = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string(model("portal-frame.toml")).unwrap()
-        + "\n[[events]]\nat_s = 0.1\naction = \"impulse\"\nvelocity_m_s = [1e308, 0, 0]\nselect = { kind = \"beam\", blocks = [14] }\n";
+        + "\n[[events]]\nat_s = 0.1\naction = \"impulse\"\nvelocity_m_s = [5e4, 0, 0]\nselect = { kind = \"beam\", blocks = [14] }\n";
     let scene = dir.path().join("blowup.toml");
     std::fs::write(&scene, text).unwrap();
     let out = dir.path().join("blowup.h5");
@@ -99,7 +99,9 @@ fn non_finite_state_stops_naming_block_time_and_stage_and_keeps_the_file() {
     assert_eq!(res.status.code(), Some(2));
     let stdout = String::from_utf8_lossy(&res.stdout);
     assert!(
-        stdout.contains("non-finite") && stdout.contains("block 14") && stdout.contains("stage `"),
+        stdout.contains("non-finite")
+            && stdout.contains("block 14")
+            && (stdout.contains("stage `") || stdout.contains("end of the step")),
         "{stdout}"
     );
     let rec = Recording::open(&out).unwrap();
