@@ -20,8 +20,10 @@ fn scene(dir: &Path) -> PathBuf {
     .unwrap()
     .replace("end_time_s = 1.0", "end_time_s = 0.25")
     .replace("[settling]\n", "[settling]\nenabled = false\n")
-    .replace("spring_failure = true", "spring_failure = true\ncontacts = true")
-        + "\n[[events]]\nat_s = 0.01\naction = \"impulse\"\nvelocity_m_s = [3.0, 0.0, -25.0]\nselect = { kind = \"beam\" }\n";
+    .replace(
+        "spring_failure = true",
+        "spring_failure = true\ncontacts = true",
+    ) + "\n[[events]]\nat_s = 0.01\naction = \"impulse\"\nvelocity_m_s = [3.0, 0.0, -25.0]\nselect = { kind = \"beam\" }\n";
     let path = dir.join("kicked.toml");
     std::fs::write(&path, text).unwrap();
     path
@@ -50,9 +52,12 @@ fn bits(path: &Path) -> Vec<(String, Vec<u64>)> {
             let Ok(ds) = g.dataset(&name) else { continue };
             let desc = ds.dtype().unwrap().to_descriptor().unwrap();
             let data: Vec<u64> = match desc {
-                TypeDescriptor::Float(FloatSize::U8) => {
-                    ds.read_raw::<f64>().unwrap().iter().map(|v| v.to_bits()).collect()
-                }
+                TypeDescriptor::Float(FloatSize::U8) => ds
+                    .read_raw::<f64>()
+                    .unwrap()
+                    .iter()
+                    .map(|v| v.to_bits())
+                    .collect(),
                 TypeDescriptor::Float(FloatSize::U4) => ds
                     .read_raw::<f32>()
                     .unwrap()
