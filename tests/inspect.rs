@@ -71,6 +71,7 @@ fn header() -> RecordingHeader {
             ],
         },
         output_interval: 0.02,
+        ground_motion: None,
     }
 }
 

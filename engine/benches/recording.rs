@@ -73,6 +73,7 @@ fn header(n: usize) -> RecordingHeader {
             initial_positions: (0..n).map(|i| [0.0, 0.0, i as f64]).collect(),
         },
         output_interval: 0.01,
+        ground_motion: None,
     }
 }
 

@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod applied_motion;
 pub mod bench;
 mod inspect;
 mod intensity;

@@ -139,6 +139,7 @@ pub fn print_header(name: &str, sim: &Simulation) {
             .unwrap_or_default()
     );
     println!("stages     {}", sim.stage_names().join(" -> "));
+    super::applied_motion::print(sim.header().ground_motion.as_ref());
 }
 
 /// Collapse mode and debris, and the top-view debris map next to the recording.

@@ -82,6 +82,7 @@ pub fn building(bays: u32, storeys: u32, pieces: u32) -> RecordingHeader {
             ..ModelRecord::default()
         },
         output_interval: 0.1,
+        ground_motion: None,
     }
 }
 

@@ -42,6 +42,7 @@ fn three_blocks() -> (RecordingHeader, Frame) {
             ..ModelRecord::default()
         },
         output_interval: 0.1,
+        ground_motion: None,
     };
     let (s, c) = (15f64.to_radians().sin(), 15f64.to_radians().cos());
     let frame = Frame {
@@ -225,6 +226,7 @@ fn odd_width_images_are_not_sheared() {
             ..ModelRecord::default()
         },
         output_interval: 0.1,
+        ground_motion: None,
     };
     let frame = Frame {
         positions: vec![[0.0, 0.0, 1.0]],
@@ -262,6 +264,7 @@ fn empty_scene_draws_only_ground_and_sky() {
         scene_text: String::new(),
         model: ModelRecord::default(),
         output_interval: 0.1,
+        ground_motion: None,
     };
     let mut store = store_of(header, vec![Frame::default()]);
     let (img, _) = render(

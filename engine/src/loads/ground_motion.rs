@@ -1,328 +1,23 @@
-//! Earthquake ground motion (DESIGN §3.6): acceleration records read from PEER NGA
-//! `.AT2` files (units of g) or two-column CSV, up to three components mapped to x, y,
-//! z, scaled to a target PGA and in time for reduced-scale models, integrated with a
-//! baseline correction to the displacement and velocity of the ground.
+//! Earthquake ground motion: acceleration records (read by
+//! [`super::record`]), up to three components mapped to x, y, z, scaled to a
+//! target PGA and in time for reduced-scale models, integrated with a baseline
+//! correction to the displacement and velocity of the ground.
 //!
 //! Between samples the acceleration is linear, and velocity and displacement are its
 //! exact integrals (quadratic and cubic), so `acceleration`, `velocity` and
 //! `displacement` agree at any time, not only at the samples.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use nalgebra::Vector3;
 
 use crate::contact::GroundPlane;
 
-/// Standard gravity [m/s²], the unit "g" of the records.
-pub const STANDARD_GRAVITY: f64 = 9.80665;
-
-/// A bad or unreadable record: always names the file, and the line where one applies.
-#[derive(Debug, thiserror::Error)]
-pub enum GroundMotionError {
-    #[error("{file}: cannot read the record: {source}")]
-    Io {
-        file: PathBuf,
-        #[source]
-        source: std::io::Error,
-    },
-    #[error("{file}:{line}: no `NPTS=…, DT=…` header before the data (PEER .AT2 format)")]
-    MissingHeader { file: PathBuf, line: usize },
-    #[error("{file}:{line}: cannot read {field} from the header `{text}`")]
-    BadHeader {
-        file: PathBuf,
-        line: usize,
-        field: &'static str,
-        text: String,
-    },
-    #[error("{file}:{line}: time step must be positive, found {dt}")]
-    NonPositiveDt { file: PathBuf, line: usize, dt: f64 },
-    #[error("{file}:{line}: `{token}` is not a number")]
-    NotANumber {
-        file: PathBuf,
-        line: usize,
-        token: String,
-    },
-    #[error("{file}:{line}: the header says NPTS={expected} but the data has {found} values")]
-    CountMismatch {
-        file: PathBuf,
-        line: usize,
-        expected: usize,
-        found: usize,
-    },
-    #[error("{file}:{line}: expected two columns, time and acceleration, found {found}")]
-    CsvColumns {
-        file: PathBuf,
-        line: usize,
-        found: usize,
-    },
-    #[error(
-        "{file}:{line}: times must increase in equal steps (step {step} s, expected {expected} s)"
-    )]
-    UnevenTime {
-        file: PathBuf,
-        line: usize,
-        step: f64,
-        expected: f64,
-    },
-    #[error("{file}: the record holds fewer than two samples")]
-    TooShort { file: PathBuf },
-    #[error("ground motion: {0}")]
-    Invalid(String),
-}
-
-/// Unit of the acceleration column of a CSV record (an `.AT2` is always in g).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum AccelerationUnit {
-    /// Multiples of standard gravity, as PEER records are.
-    #[default]
-    G,
-    /// Metres per second squared.
-    MetresPerSecondSquared,
-}
-
-impl AccelerationUnit {
-    fn factor(self) -> f64 {
-        match self {
-            AccelerationUnit::G => STANDARD_GRAVITY,
-            AccelerationUnit::MetresPerSecondSquared => 1.0,
-        }
-    }
-}
-
-/// One component of a recorded base acceleration, in equal time steps from t = 0.
-#[derive(Clone, Debug, PartialEq)]
-pub struct AccelerationRecord {
-    /// Where it came from, for messages.
-    pub source: PathBuf,
-    /// Time step [s].
-    pub dt: f64,
-    /// Accelerations [m/s²].
-    pub values: Vec<f64>,
-}
-
-fn parse_number(file: &Path, line: usize, token: &str) -> Result<f64, GroundMotionError> {
-    match token.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(GroundMotionError::NotANumber {
-            file: file.to_path_buf(),
-            line,
-            token: token.to_string(),
-        }),
-    }
-}
-
-/// The text after `key=` up to the next comma or space-separated word.
-fn header_field<'a>(text: &'a str, key: &str) -> Option<&'a str> {
-    let upper = text.to_ascii_uppercase();
-    let at = upper.find(key)? + key.len();
-    let rest = text[at..].trim_start();
-    let rest = rest.strip_prefix('=')?.trim_start();
-    let end = rest
-        .find(|c: char| c == ',' || c.is_whitespace())
-        .unwrap_or(rest.len());
-    Some(&rest[..end])
-}
-
-fn read(path: &Path) -> Result<String, GroundMotionError> {
-    std::fs::read_to_string(path).map_err(|source| GroundMotionError::Io {
-        file: path.to_path_buf(),
-        source,
-    })
-}
-
-impl AccelerationRecord {
-    /// Reads a PEER NGA `.AT2` file: title lines, a header line
-    /// `NPTS=  2688, DT=   .0100 SEC` (old style) or `NPTS= 4000, DT= 0.0050 SEC,`
-    /// (new style), then NPTS accelerations in g, any number per line.
-    pub fn from_at2(path: impl AsRef<Path>) -> Result<Self, GroundMotionError> {
-        let path = path.as_ref();
-        Self::parse_at2(&read(path)?, path)
-    }
-
-    /// Parses the text of an `.AT2` file; `file` names it in errors.
-    pub fn parse_at2(text: &str, file: &Path) -> Result<Self, GroundMotionError> {
-        let err_file = || file.to_path_buf();
-        let lines: Vec<&str> = text.lines().collect();
-        // The header is one of the first lines, before any line of numbers.
-        let mut header = None;
-        for (k, l) in lines.iter().enumerate().take(10) {
-            if l.to_ascii_uppercase().contains("NPTS") {
-                header = Some(k);
-                break;
-            }
-            let first = l.split_whitespace().next();
-            if k >= 1 && first.is_some_and(|t| t.parse::<f64>().is_ok()) {
-                return Err(GroundMotionError::MissingHeader {
-                    file: err_file(),
-                    line: k + 1,
-                });
-            }
-        }
-        let Some(h) = header else {
-            return Err(GroundMotionError::MissingHeader {
-                file: err_file(),
-                line: lines.len().clamp(1, 10),
-            });
-        };
-        let text_h = lines[h];
-        let bad = |field| GroundMotionError::BadHeader {
-            file: err_file(),
-            line: h + 1,
-            field,
-            text: text_h.trim().to_string(),
-        };
-        let npts: usize = header_field(text_h, "NPTS")
-            .and_then(|s| s.parse().ok())
-            .ok_or_else(|| bad("NPTS"))?;
-        let dt: f64 = header_field(text_h, "DT")
-            .and_then(|s| s.parse().ok())
-            .ok_or_else(|| bad("DT"))?;
-        if dt.is_nan() || dt <= 0.0 {
-            return Err(GroundMotionError::NonPositiveDt {
-                file: err_file(),
-                line: h + 1,
-                dt,
-            });
-        }
-        let mut values = Vec::with_capacity(npts);
-        let mut last_line = h + 1;
-        for (k, l) in lines.iter().enumerate().skip(h + 1) {
-            for token in l.split_whitespace() {
-                values.push(parse_number(file, k + 1, token)? * STANDARD_GRAVITY);
-                if values.len() > npts {
-                    return Err(GroundMotionError::CountMismatch {
-                        file: err_file(),
-                        line: k + 1,
-                        expected: npts,
-                        found: values.len(),
-                    });
-                }
-            }
-            if !l.trim().is_empty() {
-                last_line = k + 1;
-            }
-        }
-        if values.len() != npts {
-            return Err(GroundMotionError::CountMismatch {
-                file: err_file(),
-                line: last_line,
-                expected: npts,
-                found: values.len(),
-            });
-        }
-        if npts < 2 {
-            return Err(GroundMotionError::TooShort { file: err_file() });
-        }
-        Ok(AccelerationRecord {
-            source: err_file(),
-            dt,
-            values,
-        })
-    }
-
-    /// Reads a two-column CSV record `time, acceleration` in equal time steps, the
-    /// acceleration in `unit`. Commas, semicolons or spaces separate the columns;
-    /// blank lines, `#` comments and one header line of names are skipped. The first
-    /// sample is taken as t = 0.
-    pub fn from_csv(
-        path: impl AsRef<Path>,
-        unit: AccelerationUnit,
-    ) -> Result<Self, GroundMotionError> {
-        let path = path.as_ref();
-        Self::parse_csv(&read(path)?, path, unit)
-    }
-
-    /// Parses the text of a CSV record; `file` names it in errors.
-    pub fn parse_csv(
-        text: &str,
-        file: &Path,
-        unit: AccelerationUnit,
-    ) -> Result<Self, GroundMotionError> {
-        let mut times = Vec::new();
-        let mut values = Vec::new();
-        let mut seen_row = false;
-        for (k, l) in text.lines().enumerate() {
-            let l = l.trim();
-            if l.is_empty() || l.starts_with('#') {
-                continue;
-            }
-            let fields: Vec<&str> = l
-                .split(|c: char| c == ',' || c == ';' || c.is_whitespace())
-                .filter(|s| !s.is_empty())
-                .collect();
-            if !seen_row && fields.first().is_some_and(|t| t.parse::<f64>().is_err()) {
-                seen_row = true; // a header of column names
-                continue;
-            }
-            seen_row = true;
-            if fields.len() != 2 {
-                return Err(GroundMotionError::CsvColumns {
-                    file: file.to_path_buf(),
-                    line: k + 1,
-                    found: fields.len(),
-                });
-            }
-            let t = parse_number(file, k + 1, fields[0])?;
-            let a = parse_number(file, k + 1, fields[1])?;
-            if let (Some(&t0), Some(&t1)) = (times.first(), times.last()) {
-                let step: f64 = t - t1;
-                let expected: f64 = if times.len() >= 2 {
-                    times[1] - t0
-                } else {
-                    step
-                };
-                if step.is_nan() || step <= 0.0 || (step - expected).abs() > 1e-6 * expected {
-                    if (step.is_nan() || step <= 0.0) && times.len() == 1 {
-                        return Err(GroundMotionError::NonPositiveDt {
-                            file: file.to_path_buf(),
-                            line: k + 1,
-                            dt: step,
-                        });
-                    }
-                    return Err(GroundMotionError::UnevenTime {
-                        file: file.to_path_buf(),
-                        line: k + 1,
-                        step,
-                        expected,
-                    });
-                }
-            }
-            times.push(t);
-            values.push(a * unit.factor());
-        }
-        if values.len() < 2 {
-            return Err(GroundMotionError::TooShort {
-                file: file.to_path_buf(),
-            });
-        }
-        let dt = (times[times.len() - 1] - times[0]) / (times.len() - 1) as f64;
-        Ok(AccelerationRecord {
-            source: file.to_path_buf(),
-            dt,
-            values,
-        })
-    }
-
-    /// Largest absolute acceleration [m/s²].
-    /// The first `duration` seconds of the record (all of it if shorter).
-    pub fn truncated(&self, duration: f64) -> AccelerationRecord {
-        let n = ((duration / self.dt).round() as usize + 1).min(self.values.len());
-        AccelerationRecord {
-            source: self.source.clone(),
-            dt: self.dt,
-            values: self.values[..n].to_vec(),
-        }
-    }
-
-    pub fn peak(&self) -> f64 {
-        self.values.iter().fold(0.0, |m, v| m.max(v.abs()))
-    }
-
-    /// Duration of the record [s].
-    pub fn duration(&self) -> f64 {
-        self.dt * (self.values.len() - 1) as f64
-    }
-}
+pub use super::record::{
+    AccelerationRecord, AccelerationUnit, MAX_PLAUSIBLE_PGA_G, MAX_SAMPLES, RecordFormat,
+    RecordInput, STANDARD_GRAVITY,
+};
+pub use super::record_error::GroundMotionError;
 
 /// World axis a component acts along.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -434,11 +129,13 @@ impl Component {
 /// The shaking-table protocol: the records played once per level, each play
 /// scaled so the strongest horizontal component (vertical if none) peaks at
 /// the level [m/s²], with `rest` seconds (of record time) of stillness after it.
+/// Refused when the protocol would hold more than [`MAX_SAMPLES`] samples per
+/// component (worked out before anything is allocated).
 pub fn protocol(
     records: &[(Axis, AccelerationRecord)],
     levels: &[f64],
     rest: f64,
-) -> Vec<(Axis, AccelerationRecord)> {
+) -> Result<Vec<(Axis, AccelerationRecord)>, GroundMotionError> {
     let peak = |horizontal: bool| {
         records
             .iter()
@@ -451,28 +148,38 @@ pub fn protocol(
     } else {
         peak(false)
     };
-    records
-        .iter()
-        .map(|(axis, r)| {
-            let gap = (rest / r.dt).round() as usize;
-            let mut values = Vec::with_capacity(levels.len() * (r.values.len() + gap));
-            for &level in levels {
-                let f = if reference > 0.0 {
-                    level / reference
-                } else {
-                    0.0
-                };
-                values.extend(r.values.iter().map(|a| a * f));
-                values.extend(std::iter::repeat_n(0.0, gap));
-            }
-            let record = AccelerationRecord {
-                source: r.source.clone(),
-                dt: r.dt,
-                values,
+    let mut out = Vec::with_capacity(records.len());
+    for (axis, r) in records {
+        let gap = (rest / r.dt).round();
+        let total = levels.len() as f64 * (r.values.len() as f64 + gap);
+        if !(gap.is_finite() && gap >= 0.0 && total <= MAX_SAMPLES as f64) {
+            return Err(GroundMotionError::Invalid(format!(
+                "a protocol of {} levels of {} samples with {rest} s of rest ({gap} samples) \
+                 after each is more than the {MAX_SAMPLES} samples a record may hold \
+                 ({}): shorten `rest_s` or `duration_s`",
+                levels.len(),
+                r.values.len(),
+                r.source.display()
+            )));
+        }
+        let gap = gap as usize;
+        let mut values = Vec::with_capacity(total as usize);
+        for &level in levels {
+            let f = if reference > 0.0 {
+                level / reference
+            } else {
+                0.0
             };
-            (*axis, record)
-        })
-        .collect()
+            values.extend(r.values.iter().map(|a| a * f));
+            values.extend(std::iter::repeat_n(0.0, gap));
+        }
+        let record = AccelerationRecord {
+            values,
+            ..r.clone()
+        };
+        out.push((*axis, record));
+    }
+    Ok(out)
 }
 
 /// The prescribed motion of the ground and the foundation: up to three components.
@@ -501,8 +208,30 @@ impl GroundMotion {
                 options.time_scale
             )));
         }
+        if options.target_pga_g.is_some() && options.scale != 1.0 {
+            return Err(GroundMotionError::Invalid(format!(
+                "both a target PGA ({} g) and a scale ({}) are given: keep one",
+                options.target_pga_g.unwrap_or_default(),
+                options.scale
+            )));
+        }
+        if !(options.scale.is_finite() && options.scale > 0.0) {
+            return Err(GroundMotionError::Invalid(format!(
+                "scale must be positive and finite, found {}",
+                options.scale
+            )));
+        }
         let mut seen = [false; 3];
         for (axis, r) in records {
+            let dt = r.dt * options.time_scale;
+            if r.values.len() < 2 || !(dt.is_finite() && dt > 0.0) {
+                return Err(GroundMotionError::Invalid(format!(
+                    "{}: {} samples at a step of {dt} s (after the time scale) is not a record \
+                     (at least two samples at a positive, finite step)",
+                    r.source.display(),
+                    r.values.len()
+                )));
+            }
             if std::mem::replace(&mut seen[axis.index()], true) {
                 return Err(GroundMotionError::Invalid(format!(
                     "two records on axis {axis:?} ({})",
@@ -523,7 +252,7 @@ impl GroundMotion {
         let scale = match options.target_pga_g {
             None => options.scale,
             Some(target) => {
-                if target.is_nan() || target < 0.0 || reference == 0.0 {
+                if !target.is_finite() || target < 0.0 || reference == 0.0 {
                     return Err(GroundMotionError::Invalid(format!(
                         "cannot scale to a PGA of {target} g: the records peak at {} g",
                         reference / STANDARD_GRAVITY
@@ -553,21 +282,12 @@ impl GroundMotion {
         Ok(GroundMotion { components, scale })
     }
 
-    /// Reads a record by its extension: `.AT2` (PEER, g) or `.csv` (`csv_unit`).
+    /// Reads a record in any supported layout (see [`AccelerationRecord::read`]).
     pub fn read_record(
         path: &Path,
-        csv_unit: AccelerationUnit,
+        input: &RecordInput,
     ) -> Result<AccelerationRecord, GroundMotionError> {
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .unwrap_or("")
-            .to_ascii_lowercase();
-        if ext == "csv" || ext == "txt" {
-            AccelerationRecord::from_csv(path, csv_unit)
-        } else {
-            AccelerationRecord::from_at2(path)
-        }
+        AccelerationRecord::read(path, input)
     }
 
     /// Reads `.AT2` files (one per axis) with the given options.
@@ -640,6 +360,7 @@ impl GroundMotion {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::path::PathBuf;
 
     fn asset(name: &str) -> PathBuf {
         Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -669,7 +390,7 @@ mod tests {
             .truncated(10.0);
         assert_eq!(r.values.len(), 1001);
         let g = STANDARD_GRAVITY;
-        let p = protocol(&[(Axis::X, r.clone())], &[0.1 * g, 0.5 * g], 2.0);
+        let p = protocol(&[(Axis::X, r.clone())], &[0.1 * g, 0.5 * g], 2.0).unwrap();
         let v = &p[0].1.values;
         let (play, gap) = (1001, 200);
         assert_eq!(v.len(), 2 * (play + gap));
@@ -755,6 +476,7 @@ mod tests {
             source: "c".into(),
             dt: 0.1,
             values: vec![2.0; 11],
+            ..Default::default()
         };
         let options = GroundMotionOptions {
             baseline: Baseline::None,
@@ -825,6 +547,7 @@ mod tests {
             source: "s".into(),
             dt: 0.01,
             values,
+            ..Default::default()
         };
         let raw = GroundMotion::new(
             &[(Axis::X, r.clone())],

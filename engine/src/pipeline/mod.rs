@@ -76,11 +76,12 @@ enum Flow {
 impl Simulation {
     /// Builds the simulation of `scene` on its generated `model`.
     pub fn new(scene: &Scene, model: Model) -> Result<Simulation, SceneError> {
-        let header = RecordingHeader {
+        let mut header = RecordingHeader {
             scene_name: scene.name.clone(),
             scene_text: scene.text.clone(),
             model: model.record(),
             output_interval: scene.output_interval,
+            ground_motion: None,
         };
         let mut loads = Vec::new();
         for l in &scene.loads {
@@ -112,11 +113,12 @@ impl Simulation {
             Some(g) => Some(ground_motion(g)?),
             None => None,
         };
-        if let Some((motion, start)) = &shaking {
+        if let Some(built) = &shaking {
+            header.ground_motion = Some(built.applied.clone());
             list.push(Box::new(stages::ground_motion::GroundShaking::new(
                 &world,
-                motion.clone(),
-                *start,
+                built.motion.clone(),
+                built.start,
             )));
         }
         if !scheduled.is_empty() {
@@ -525,32 +527,8 @@ impl Simulation {
 /// The ground motion of the scene's `[ground_motion]`, and its start time.
 fn ground_motion(
     g: &crate::scene::GroundMotionSpec,
-) -> Result<(crate::loads::GroundMotion, f64), SceneError> {
-    use crate::loads::{AccelerationUnit, Axis, GroundMotion, GroundMotionOptions};
-    let mut records = Vec::new();
-    for (axis, path) in [Axis::X, Axis::Y, Axis::Z].into_iter().zip(&g.components) {
-        if let Some(p) = path {
-            let r = GroundMotion::read_record(p, AccelerationUnit::G)
-                .map_err(|e| g.origin.error(e.to_string()))?;
-            let r = match g.duration {
-                Some(d) => r.truncated(d),
-                None => r,
-            };
-            records.push((axis, r));
-        }
-    }
-    if !g.levels.is_empty() {
-        // Rest is given in scene time; the record is stretched by `time_scale`.
-        records = crate::loads::ground_motion::protocol(&records, &g.levels, g.rest / g.time_scale);
-    }
-    let options = GroundMotionOptions {
-        target_pga_g: g.target_pga.map(|a| a / crate::scene::G),
-        scale: if g.levels.is_empty() { g.scale } else { 1.0 },
-        time_scale: g.time_scale,
-        ..Default::default()
-    };
-    let motion = GroundMotion::new(&records, options).map_err(|e| g.origin.error(e.to_string()))?;
-    Ok((motion, g.start))
+) -> Result<crate::loads::applied::Built, SceneError> {
+    crate::loads::applied::build(g)
 }
 
 /// Speed [m/s] above which a block has diverged: nothing in a collapse moves at

@@ -429,4 +429,6 @@ pub struct RecordingHeader {
     pub model: ModelRecord,
     /// Nominal output interval [s].
     pub output_interval: f64,
+    /// The ground motion applied, if any (the `/ground_motion` group).
+    pub ground_motion: Option<super::AppliedGroundMotion>,
 }

@@ -224,6 +224,7 @@ pub fn create_layout(file: &File, header: &RecordingHeader) -> hdf5::Result<Grow
         .write_scalar(&varlen(&header.scene_text))?;
 
     write_model(file, header)?;
+    super::ground_motion::write(file, header.ground_motion.as_ref())?;
     let n = header.model.blocks.len();
     let s = header.model.springs.len();
     let frames = file.create_group("frames")?;

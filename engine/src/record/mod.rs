@@ -3,6 +3,7 @@
 
 pub mod control;
 pub mod frame;
+pub mod ground_motion;
 pub mod layout;
 pub mod reader;
 pub mod sink;
@@ -13,6 +14,7 @@ mod tests;
 
 pub use control::LiveCommand;
 pub use frame::*;
+pub use ground_motion::{AppliedComponent, AppliedGroundMotion};
 pub use reader::{Recording, RecordingError};
 pub use sink::{ChannelSink, FrameSink, LiveMessage, SinkError};
 pub use writer::Recorder;

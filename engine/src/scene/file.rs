@@ -281,6 +281,17 @@ pub struct RawGroundMotion {
     /// Rest between levels [s of the scene].
     #[serde(default)]
     pub rest_s: f64,
+    /// Unit of the record values: "g", "m/s2" or "cm/s2" (an `.AT2` states it).
+    pub units: Option<String>,
+    /// Time step of records given as values only [s].
+    pub dt_s: Option<f64>,
+    /// Files of the times of the x, y, z values, one per line.
+    pub x_time: Option<String>,
+    pub y_time: Option<String>,
+    pub z_time: Option<String>,
+    /// Opt-in for a peak ground acceleration above the plausible limit.
+    #[serde(default)]
+    pub allow_implausible_pga: bool,
 }
 
 fn one() -> f64 {

@@ -200,6 +200,8 @@ pub struct GroundMotionSpec {
     /// Rest between levels [s].
     pub rest: f64,
     pub origin: Origin,
+    /// How the record files are read, and where each key sits.
+    pub input: GroundMotionInput,
 }
 
 impl GroundMotionSpec {
@@ -1136,6 +1138,7 @@ fn ground_motion(c: &Checker, g: &RawGroundMotion) -> R<GroundMotionSpec> {
             ));
         }
     }
+    let input = ground_motion_input::check(c, g, &dir, &components)?;
     Ok(GroundMotionSpec {
         components,
         scale,
@@ -1146,6 +1149,7 @@ fn ground_motion(c: &Checker, g: &RawGroundMotion) -> R<GroundMotionSpec> {
         duration,
         rest: c.non_negative(g.rest_s, &p("rest_s"))?,
         origin: c.origin(&at!["ground_motion"]),
+        input,
     })
 }
 
@@ -1183,3 +1187,7 @@ fn contact(c: &Checker, r: &RawContact) -> R<ContactSpec> {
         max_iterations: r.max_iterations,
     })
 }
+
+/// The record-reading keys of `[ground_motion]`: units, time steps, amplitude.
+mod ground_motion_input;
+pub use ground_motion_input::GroundMotionInput;

@@ -110,7 +110,9 @@ pub fn run(scene: &Scene, levels_g: &[f64], make_sinks: MakeSinks) -> Result<Out
     for &pga in levels_g {
         let mut s = scene.clone();
         if let Some(g) = s.ground_motion.as_mut() {
+            // The level sets the amplitude in place of the scene's scale.
             g.target_pga = Some(pga * G);
+            g.scale = 1.0;
         }
         // Recordings of the levels say which level they hold.
         s.name = format!("{} at PGA {pga:.2} g", s.name);

@@ -226,6 +226,7 @@ pub(crate) mod tests {
                 ..ModelRecord::default()
             },
             output_interval: 0.1,
+            ground_motion: None,
         }
     }
 
