@@ -46,10 +46,16 @@ fn refused(keys: &str) -> (String, Refusal) {
     }
 }
 
+/// Line of `needle` in the `[ground_motion]` table (other tables have keys of
+/// the same names).
 fn line_of(text: &str, needle: &str) -> usize {
+    let table = text.lines().position(|l| l == "[ground_motion]").unwrap();
     text.lines()
-        .position(|l| l.starts_with(needle))
+        .enumerate()
+        .skip(table)
+        .find(|(_, l)| l.starts_with(needle))
         .expect(needle)
+        .0
         + 1
 }
 
@@ -168,11 +174,12 @@ fn a_record_in_gal_read_as_g_is_caught() {
         path.display()
     );
     let built = build(scene(&keys).1.unwrap().ground_motion.as_ref().unwrap()).unwrap();
-    assert!((built.applied.pga_g[0] - 1.16498).abs() < 1e-6);
+    // The applied peak is the baseline-corrected one: within a fraction of a percent.
+    assert!((built.applied.pga_g[0] / 1.16498 - 1.0).abs() < 2e-3);
     // A truly strong motion runs when the scene says so.
     let keys = format!("x = \"{ELC}\"\ntarget_pga_g = 6\nallow_implausible_pga = true");
     let built = build(scene(&keys).1.unwrap().ground_motion.as_ref().unwrap()).unwrap();
-    assert!((built.applied.pga_g[0] - 6.0).abs() < 1e-3);
+    assert!((built.applied.pga_g[0] / 6.0 - 1.0).abs() < 5e-3);
 }
 
 #[test]
@@ -188,7 +195,7 @@ fn the_applied_motion_is_what_the_scene_asked_for() {
     assert!((x.dt - 0.005).abs() < 1e-12);
     assert!((x.record_pga_g - 0.71755).abs() < 1e-6);
     assert_eq!(a.scales, vec![0.5]);
-    assert!((a.pga_g[0] - 0.5 * 0.71755).abs() < 1e-6);
+    assert!((a.pga_g[0] / (0.5 * 0.71755) - 1.0).abs() < 2e-3);
     assert!(a.components[1].is_none() && a.pga_g[1] == 0.0);
     // A target PGA: the scale is what reaches it.
     let keys = format!("x = \"{ELC}\"\ntarget_pga_g = 0.4");

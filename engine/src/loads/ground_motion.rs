@@ -424,20 +424,20 @@ mod tests {
     fn bad_records_name_file_and_line() {
         let e = err_at2("PEER\nTITLE\n0.1 0.2 0.3\n");
         assert!(e.starts_with("bad.AT2:3:") && e.contains("NPTS"), "{e}");
-        let e = err_at2("PEER\nT\nG\nNPTS= 4, DT= 0.01 SEC\n0.1 0.2\n0.3\n");
+        let e = err_at2("PEER\nT\nUNITS OF G\nNPTS= 4, DT= 0.01 SEC\n0.1 0.2\n0.3\n");
         assert!(
             e.starts_with("bad.AT2:6:") && e.contains("NPTS=4") && e.contains("3 values"),
             "{e}"
         );
-        let e = err_at2("PEER\nT\nG\nNPTS= 2, DT= 0.01 SEC\n0.1 0.2\n0.3\n");
+        let e = err_at2("PEER\nT\nUNITS OF G\nNPTS= 2, DT= 0.01 SEC\n0.1 0.2\n0.3\n");
         assert!(e.starts_with("bad.AT2:6:"), "{e}");
-        let e = err_at2("PEER\nT\nG\nNPTS= 3, DT= 0.01 SEC\n0.1 abc 0.2\n");
+        let e = err_at2("PEER\nT\nUNITS OF G\nNPTS= 3, DT= 0.01 SEC\n0.1 abc 0.2\n");
         assert!(e.starts_with("bad.AT2:5:") && e.contains("`abc`"), "{e}");
-        let e = err_at2("PEER\nT\nG\nNPTS= 3, DT= 0.0 SEC\n0.1 0.2 0.3\n");
+        let e = err_at2("PEER\nT\nUNITS OF G\nNPTS= 3, DT= 0.0 SEC\n0.1 0.2 0.3\n");
         assert!(e.starts_with("bad.AT2:4:") && e.contains("positive"), "{e}");
-        let e = err_at2("PEER\nT\nG\nNPTS= 3, DT= -0.01 SEC\n0.1 0.2 0.3\n");
+        let e = err_at2("PEER\nT\nUNITS OF G\nNPTS= 3, DT= -0.01 SEC\n0.1 0.2 0.3\n");
         assert!(e.contains("positive"), "{e}");
-        let e = err_at2("PEER\nT\nG\nNPTS= x, DT= 0.01 SEC\n0.1 0.2 0.3\n");
+        let e = err_at2("PEER\nT\nUNITS OF G\nNPTS= x, DT= 0.01 SEC\n0.1 0.2 0.3\n");
         assert!(e.starts_with("bad.AT2:4:") && e.contains("NPTS"), "{e}");
         let e = AccelerationRecord::from_at2("/nonexistent/x.AT2")
             .unwrap_err()
