@@ -58,7 +58,6 @@ fn stated_unit(line: &str) -> Option<Result<AccelerationUnit, String>> {
     let upper = line.to_ascii_uppercase();
     let at = upper.find("UNITS OF")? + "UNITS OF".len();
     let word: String = upper[at..]
-        .trim()
         .split_whitespace()
         .next()
         .unwrap_or("")

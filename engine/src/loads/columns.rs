@@ -92,7 +92,7 @@ fn even_step(times: &[(f64, usize)], file: &Path) -> Result<f64, GroundMotionErr
     };
     for k in 1..times.len() {
         let step = times[k].0 - times[k - 1].0;
-        if !(step > 0.0) || (step - first).abs() > 0.01 * first {
+        if step.is_nan() || step <= 0.0 || (step - first).abs() > 0.01 * first {
             return Err(uneven(k, first));
         }
     }

@@ -511,7 +511,7 @@ impl Reader<'_> {
             scene_text,
             model: self.model()?,
             output_interval,
-            ground_motion: super::ground_motion::read(&self.file),
+            ground_motion: super::ground_motion::read(self.file),
         })
     }
 
