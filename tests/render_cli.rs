@@ -122,3 +122,72 @@ fn render_reports_bad_input_clearly() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("eye=x,y,z"));
 }
+
+#[test]
+fn render_annotates_unless_clean_and_prints_round_times() {
+    let dir = tempfile::tempdir().unwrap();
+    let rec = dir.path().join("run.h5");
+    write_recording(&rec);
+    let rec = rec.to_str().unwrap();
+    let png = |name: &str, extra: &[&str]| {
+        let path = dir.path().join(name);
+        let mut args = vec!["render", rec, "--out", path.to_str().unwrap()];
+        args.extend_from_slice(&["--width", "320", "--height", "180"]);
+        args.extend_from_slice(extra);
+        let out = rubble(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        (
+            viewer::offscreen::read_png(&path).unwrap(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+        )
+    };
+    // The last frame is at 3 × (0.6 / 3) s, which is not exactly 0.6 in binary.
+    let (annotated, stdout) = png("annotated.png", &[]);
+    assert!(stdout.contains("(t = 0.6 s)"), "{stdout}");
+    let (clean, _) = png("clean.png", &["--clean"]);
+    let differing = annotated
+        .pixels
+        .chunks(4)
+        .zip(clean.pixels.chunks(4))
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        differing > 500,
+        "annotations changed only {differing} pixels"
+    );
+}
+
+#[test]
+fn mp4_without_ffmpeg_is_skipped_with_a_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    let rec = dir.path().join("run.h5");
+    write_recording(&rec);
+    let series = dir.path().join("series");
+    let out = Command::new(env!("CARGO_BIN_EXE_rubble"))
+        .args(["render", rec.to_str().unwrap(), "--every", "0.3", "--mp4"])
+        .args([
+            "--out-dir",
+            series.to_str().unwrap(),
+            "--width",
+            "64",
+            "--height",
+            "48",
+        ])
+        // An empty PATH: no ffmpeg, whatever the machine has installed.
+        .env("PATH", dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("ffmpeg is not installed"), "{err}");
+    assert!(series.join("frame_00000.png").exists());
+    assert!(!series.join("series.mp4").exists());
+}

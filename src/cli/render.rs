@@ -28,6 +28,13 @@ pub struct RenderArgs {
     /// With --every: also write an animated DIR/series.gif.
     #[arg(long, requires = "every")]
     pub gif: bool,
+    /// With --every: also write DIR/series.mp4 (needs ffmpeg on PATH; skipped
+    /// with a warning when it is missing).
+    #[arg(long, requires = "every")]
+    pub mp4: bool,
+    /// Leave out the title, time, legend, scale bar and axis triad.
+    #[arg(long)]
+    pub clean: bool,
     #[arg(long, default_value_t = 1280)]
     pub width: u32,
     #[arg(long, default_value_t = 720)]
@@ -35,7 +42,12 @@ pub struct RenderArgs {
     /// iso, front, side, top, or "eye=x,y,z;target=x,y,z".
     #[arg(long, default_value = "iso")]
     pub camera: CameraSpec,
-    /// damage, kind, storey or speed.
+    /// Parallel projection (no perspective): with front, side or top, a drawing-like
+    /// view in which the scale bar holds everywhere.
+    #[arg(long)]
+    pub orthographic: bool,
+    /// damage (index of lost spring capacity), state (worst spring state), kind,
+    /// storey or speed.
     #[arg(long, default_value = "damage")]
     pub colour: ColourMode,
     /// Do not outline block faces.
@@ -56,6 +68,8 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
         camera: args.camera,
         colour: args.colour,
         edges: !args.no_edges,
+        annotate: !args.clean,
+        orthographic: args.orthographic,
     };
     if args.bench {
         let r = viewer::offscreen::bench(args.blocks, args.width, args.height, 5)?;
@@ -75,6 +89,16 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
         let written =
             viewer::offscreen::render_series(&mut store, every, &dir, args.gif, &options)?;
         println!("wrote {} files to {}", written.len(), dir.display());
+        if args.mp4 {
+            // Real time where the interval allows, like the GIF.
+            match viewer::movie::encode_series(&dir, (1.0 / every).clamp(1.0, 50.0))? {
+                viewer::movie::MovieOutcome::Written(p) => println!("wrote {}", p.display()),
+                viewer::movie::MovieOutcome::NoEncoder => eprintln!(
+                    "warning: ffmpeg is not installed (not found on PATH): skipped {}",
+                    dir.join("series.mp4").display()
+                ),
+            }
+        }
     } else {
         let time = match args.time {
             Some(t) => t,
@@ -84,7 +108,12 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
                 .context("the recording holds no frames")?,
         };
         viewer::offscreen::render_png(&mut store, time, &args.out, &options)?;
-        println!("wrote {} (t = {time} s)", args.out.display());
+        let decimals = viewer::annotate::time_decimals(store.header().output_interval);
+        println!(
+            "wrote {} ({})",
+            args.out.display(),
+            viewer::annotate::format_time(time, decimals)
+        );
     }
     Ok(ExitCode::SUCCESS)
 }

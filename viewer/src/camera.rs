@@ -138,8 +138,12 @@ pub struct Camera {
     /// Elevation of the eye above the target's horizontal plane [rad].
     pub pitch: f32,
     pub distance: f32,
-    /// Vertical field of view [rad].
+    /// Vertical field of view [rad]; in orthographic mode it sets the visible
+    /// height, 2 · distance · tan(fov_y / 2), so switching keeps the framing.
     pub fov_y: f32,
+    /// Parallel projection: sizes do not shrink with depth (front, side and top
+    /// views for measuring; the scale bar is exact everywhere).
+    pub orthographic: bool,
 }
 
 impl Default for Camera {
@@ -167,6 +171,7 @@ impl Camera {
             pitch,
             distance: 1.0,
             fov_y: Self::FOV_Y,
+            orthographic: false,
         };
         cam.fit(bounds, aspect);
         cam
@@ -184,6 +189,7 @@ impl Camera {
                 .clamp(-MAX_PITCH, MAX_PITCH),
             distance,
             fov_y: Self::FOV_Y,
+            orthographic: false,
         }
     }
 
@@ -217,6 +223,11 @@ impl Camera {
     pub fn projection(&self, aspect: f32) -> Mat4 {
         let near = (self.distance * 0.01).max(0.01);
         let far = self.distance * 100.0 + 100.0;
+        if self.orthographic {
+            let half_h = self.distance * (self.fov_y * 0.5).tan();
+            let half_w = half_h * aspect.max(1e-3);
+            return directx::orthographic(-half_w, half_w, -half_h, half_h, near, far);
+        }
         directx::perspective(self.fov_y, aspect.max(1e-3), near, far)
     }
 
@@ -350,5 +361,31 @@ mod tests {
         let t = cam.target;
         cam.pan(10.0, 0.0, 100.0);
         assert!(cam.target.distance(t) > 0.0);
+    }
+
+    #[test]
+    fn orthographic_views_frame_the_model_without_perspective() {
+        let b = bounds();
+        for v in [NamedView::Front, NamedView::Side, NamedView::Top] {
+            let mut cam = Camera::named(v, &b, 16.0 / 9.0);
+            cam.orthographic = true;
+            for corner in [b.min, b.max] {
+                let (x, y) = cam.project(corner, 1600.0, 900.0).unwrap();
+                assert!((0.0..=1600.0).contains(&x) && (0.0..=900.0).contains(&y));
+            }
+        }
+        // Front view along +y: points differing only in depth land on one pixel.
+        let mut cam = Camera::named(NamedView::Front, &b, 1.0);
+        cam.pitch = 0.0;
+        cam.orthographic = true;
+        let near = cam.project(Vec3::new(2.0, 0.0, 3.0), 500.0, 500.0).unwrap();
+        let far = cam.project(Vec3::new(2.0, 6.0, 3.0), 500.0, 500.0).unwrap();
+        assert!((near.0 - far.0).abs() < 1e-2 && (near.1 - far.1).abs() < 1e-2);
+        // The pick ray through a projected point passes through it.
+        let p = Vec3::new(7.0, 2.0, 5.0);
+        let (x, y) = cam.project(p, 500.0, 500.0).unwrap();
+        let (o, d) = cam.ray(x, y, 500.0, 500.0);
+        let off = (p - o) - d * (p - o).dot(d);
+        assert!(off.length() < 1e-2, "{off:?}");
     }
 }

@@ -5,9 +5,12 @@
 //! thread through a channel or by a recording read lazily from disk; the renderer and
 //! the UI do not know which.
 
+pub mod annotate;
 pub mod app;
 pub mod camera;
 pub mod colour;
+pub mod damage;
+pub mod movie;
 pub mod offscreen;
 pub mod picking;
 pub mod render;

@@ -37,6 +37,11 @@ pub struct RenderOptions {
     pub camera: CameraSpec,
     pub colour: ColourMode,
     pub edges: bool,
+    /// Title, time, legend, scale bar and axis triad over the picture
+    /// ([`crate::annotate`]); off for `--clean`.
+    pub annotate: bool,
+    /// Parallel projection instead of perspective.
+    pub orthographic: bool,
 }
 
 impl Default for RenderOptions {
@@ -47,6 +52,8 @@ impl Default for RenderOptions {
             camera: CameraSpec::Named(NamedView::Iso),
             colour: ColourMode::Damage,
             edges: true,
+            annotate: true,
+            orthographic: false,
         }
     }
 }
@@ -99,10 +106,13 @@ impl OffscreenRenderer {
     ) -> Result<Camera, StoreError> {
         let bounds = recording_bounds(store)?;
         let aspect = options.width as f32 / options.height as f32;
-        Ok(Camera::from_spec(options.camera, &bounds, aspect))
+        let mut camera = Camera::from_spec(options.camera, &bounds, aspect);
+        camera.orthographic = options.orthographic;
+        Ok(camera)
     }
 
-    /// Renders the state at `time`.
+    /// Renders the state at `time`, annotated unless `options` say not, the time
+    /// printed to the recording's output interval.
     pub fn render_time(
         &mut self,
         store: &mut FrameStore,
@@ -110,11 +120,43 @@ impl OffscreenRenderer {
         camera: &Camera,
         options: &RenderOptions,
     ) -> Result<Image, OffscreenError> {
+        let decimals = crate::annotate::time_decimals(store.header().output_interval);
+        self.render_time_captioned(store, time, camera, options, decimals)
+    }
+
+    /// [`Self::render_time`] with the time printed to `time_decimals` decimals.
+    pub fn render_time_captioned(
+        &mut self,
+        store: &mut FrameStore,
+        time: f64,
+        camera: &Camera,
+        options: &RenderOptions,
+        time_decimals: usize,
+    ) -> Result<Image, OffscreenError> {
         let snapshot = store.snapshot(time)?;
         let model = &store.header().model;
         let blocks = scene::block_instances(model, &snapshot, options.colour, &HashSet::new());
         let bounds = recording_bounds(store)?;
-        self.render_instances(&blocks, camera, &bounds, options)
+        let mut image = self.render_instances(&blocks, camera, &bounds, options)?;
+        if options.annotate {
+            let header = store.header();
+            let caption = crate::annotate::Caption {
+                title: &header.scene_name,
+                time,
+                time_decimals,
+                colour: options.colour,
+                max_storey: header
+                    .model
+                    .blocks
+                    .iter()
+                    .map(|b| b.storey)
+                    .max()
+                    .unwrap_or(0),
+                camera,
+            };
+            crate::annotate::annotate(&mut image, &caption);
+        }
+        Ok(image)
     }
 
     /// Renders given instances (also used for an empty scene).
@@ -279,8 +321,11 @@ pub fn render_series(
     } else {
         None
     };
+    // The time to the finer of the output and the series intervals.
+    let decimals = crate::annotate::time_decimals(store.header().output_interval)
+        .max(crate::annotate::time_decimals(every));
     for (k, &t) in times.iter().enumerate() {
-        let image = renderer.render_time(store, t, &camera, options)?;
+        let image = renderer.render_time_captioned(store, t, &camera, options, decimals)?;
         let path = out_dir.join(format!("frame_{k:05}.png"));
         write_png(&path, &image)?;
         written.push(path);

@@ -19,12 +19,7 @@ pub fn block_instances(
     mode: ColourMode,
     selected: &HashSet<usize>,
 ) -> Vec<BlockInstance> {
-    let colours = block_colours(
-        mode,
-        model,
-        &snapshot.frame.block_state,
-        &snapshot.velocities,
-    );
+    let colours = block_colours(mode, model, &snapshot.frame, &snapshot.velocities);
     model
         .blocks
         .iter()

@@ -64,13 +64,16 @@ fn store_of(header: RecordingHeader, frames: Vec<Frame>) -> FrameStore {
     FrameStore::new(Box::new(MemorySource::new(header, frames)))
 }
 
+/// Worst-spring-state colours, no annotations: the geometry tests read block pixels.
 fn options(width: u32, height: u32, camera: CameraSpec) -> RenderOptions {
     RenderOptions {
         width,
         height,
         camera,
-        colour: ColourMode::Damage,
+        colour: ColourMode::State,
         edges: true,
+        annotate: false,
+        orthographic: false,
     }
 }
 
@@ -346,4 +349,167 @@ fn bad_requests_are_errors_not_panics() {
     assert!(err.to_string().contains("/nonexistent-dir/a.png"));
     let err = OffscreenRenderer::new(0, 10).err().unwrap();
     assert!(err.to_string().contains("0x10"), "{err}");
+}
+
+/// Three stacks of two 2 m cubes along x, each pair joined by ten equal springs:
+/// none, one and six of them crushed. The worst state of both damaged stacks is
+/// "crushed/fractured"; their damage indices are 0.1 and 0.6.
+fn three_stacks() -> (RecordingHeader, Frame) {
+    use engine::record::{InterfaceRecord, SpringKind, SpringRecord};
+    let mut interfaces = Vec::new();
+    let mut springs = Vec::new();
+    let mut positions = Vec::new();
+    for k in 0..3u32 {
+        let x = -4.0 + 4.0 * k as f64;
+        positions.push([x, 0.0, 1.0]);
+        positions.push([x, 0.0, 3.0]);
+        interfaces.push(InterfaceRecord {
+            block_a: 2 * k,
+            block_b: 2 * k + 1,
+            spring_start: 10 * k,
+            spring_count: 10,
+        });
+        springs.extend((0..10).map(|_| SpringRecord {
+            interface: k,
+            kind: SpringKind::ConcreteCore,
+            local: [0.0, 0.0],
+            area: 0.04,
+        }));
+    }
+    let mut spring_states = vec![0u8; 30];
+    spring_states[10] = 3;
+    spring_states[20..26].fill(3);
+    let header = RecordingHeader {
+        scene_name: "three stacks".into(),
+        scene_text: String::new(),
+        model: ModelRecord {
+            blocks: vec![block([1.0; 3]); 6],
+            interfaces,
+            springs,
+            ..ModelRecord::default()
+        },
+        output_interval: 0.1,
+    };
+    let b = BlockState::Broken as u8;
+    let frame = Frame {
+        time: 0.0,
+        positions,
+        orientations: vec![[0.0, 0.0, 0.0, 1.0]; 6],
+        velocities: vec![[0.0; 3]; 6],
+        block_damage: vec![0.0, 0.0, 0.1, 0.1, 0.6, 0.6],
+        block_state: vec![0, 0, b, b, b, b],
+        spring_states,
+        ..Frame::default()
+    };
+    (header, frame)
+}
+
+#[test]
+fn damage_index_colours_blocks_by_their_lost_capacity() {
+    let _g = gpu_lock();
+    let (header, frame) = three_stacks();
+    let tops: Vec<Vec3> = [-4.0f32, 0.0, 4.0]
+        .into_iter()
+        .map(|x| Vec3::new(x, 0.0, 4.0))
+        .collect();
+    let mut store = store_of(header, vec![frame]);
+    let mut o = options(240, 160, CameraSpec::Named(NamedView::Top));
+    o.colour = ColourMode::Damage;
+    let (img, camera) = render(&mut store, 0.0, &o);
+    for (top, d) in tops.iter().zip([0.0f32, 0.1, 0.6]) {
+        let (x, y) = camera.project(*top, 240.0, 160.0).unwrap();
+        let px = img.pixel(x as u32, y as u32);
+        let want = expected_top(viewer::colour::damage_index_srgb(d));
+        assert!(
+            close(px, want, 14.0),
+            "index {d} at ({x}, {y}): got {px:?}, want {want:?}"
+        );
+    }
+    // The one-crushed-spring stack is yellow, not the red of a crushed block;
+    // the worst-state mode keeps painting it red.
+    let (x, y) = camera.project(tops[1], 240.0, 160.0).unwrap();
+    let red = expected_top(DAMAGE_SRGB[BlockState::Broken as usize]);
+    assert!(!close(img.pixel(x as u32, y as u32), red, 30.0));
+    o.colour = ColourMode::State;
+    let (img, _) = render(&mut store, 0.0, &o);
+    assert!(close(img.pixel(x as u32, y as u32), red, 14.0));
+}
+
+/// Pixels of `img` inside the rectangle, as (x, y, rgba).
+fn region(img: &Image, x0: u32, y0: u32, x1: u32, y1: u32) -> Vec<[u8; 4]> {
+    let mut out = Vec::new();
+    for y in y0..y1.min(img.height) {
+        for x in x0..x1.min(img.width) {
+            out.push(img.pixel(x, y));
+        }
+    }
+    out
+}
+
+fn near(p: [u8; 4], c: [u8; 3], tol: u8) -> bool {
+    (0..3).all(|k| p[k].abs_diff(c[k]) <= tol)
+}
+
+#[test]
+fn annotations_are_drawn_by_default_and_absent_when_clean() {
+    let _g = gpu_lock();
+    let (header, frame) = three_stacks();
+    let mut store = store_of(header, vec![frame]);
+    let mut o = options(640, 400, CameraSpec::Named(NamedView::Iso));
+    o.colour = ColourMode::Damage;
+    o.annotate = true;
+    let (annotated, _) = render(&mut store, 0.0, &o);
+    o.annotate = false;
+    let (clean, _) = render(&mut store, 0.0, &o);
+    let (w, h) = (640, 400);
+    let ink = |p: &[u8; 4]| p[0] < 80 && p[1] < 80 && p[2] < 80;
+    // Title and time: dark text on a light panel at the top left.
+    let title = region(&annotated, 0, 0, w / 3, h / 6);
+    assert!(
+        title.iter().filter(|p| ink(p)).count() > 40,
+        "no title text"
+    );
+    assert!(!region(&clean, 0, 0, w / 3, h / 6).iter().any(ink));
+    // The colour bar at the top right holds both ends of the damage ramp.
+    let bar = region(&annotated, w * 3 / 4, 0, w, h / 2);
+    for d in [0.0f32, 0.3, 1.0] {
+        let c = viewer::colour::damage_index_srgb(d);
+        assert!(bar.iter().any(|p| near(*p, c, 3)), "bar lacks {c:?}");
+    }
+    let clean_bar = region(&clean, w * 3 / 4, 0, w, h / 2);
+    let top = viewer::colour::damage_index_srgb(1.0);
+    assert!(!clean_bar.iter().any(|p| near(*p, top, 3)));
+    // The axis triad at the bottom left: red x, green y, blue z.
+    let corner = region(&annotated, 0, h * 2 / 3, w / 5, h);
+    for c in viewer::annotate::AXIS_SRGB {
+        assert!(corner.iter().any(|p| near(*p, c, 10)), "triad lacks {c:?}");
+    }
+    // Nothing else changes: the middle of the picture is the same.
+    assert_eq!(
+        region(&annotated, w / 3, h / 3, w * 2 / 3, h * 2 / 3),
+        region(&clean, w / 3, h / 3, w * 2 / 3, h * 2 / 3)
+    );
+}
+
+#[test]
+fn discrete_modes_get_swatches_in_the_legend() {
+    let _g = gpu_lock();
+    let (header, frame) = three_stacks();
+    let mut store = store_of(header, vec![frame]);
+    let mut o = options(640, 400, CameraSpec::Named(NamedView::Iso));
+    o.annotate = true;
+    o.colour = ColourMode::State;
+    let (img, _) = render(&mut store, 0.0, &o);
+    let legend = region(&img, img.width * 3 / 5, 0, img.width, img.height / 2);
+    for s in [
+        BlockState::Intact,
+        BlockState::Cracked,
+        BlockState::FreeDebris,
+    ] {
+        let c = DAMAGE_SRGB[s as usize];
+        assert!(
+            legend.iter().filter(|p| near(**p, c, 2)).count() > 20,
+            "no swatch for {s:?}"
+        );
+    }
 }

@@ -1,6 +1,8 @@
 //! The window app (winit + egui): replay a recording, follow one being written, or
 //! watch a live run and steer it (pause, resume, remove blocks).
 
+mod controls;
+mod plots;
 mod selection;
 mod state;
 mod ui;
@@ -11,6 +13,7 @@ use std::time::Duration;
 use crossbeam_channel::{Receiver, Sender};
 use engine::record::{LiveCommand, LiveMessage};
 
+pub use controls::{Action, SHORTCUTS, actions, apply};
 pub use selection::{BlockInfo, block_info, column_blocks, member_blocks, storey_columns};
 pub use state::ViewerState;
 

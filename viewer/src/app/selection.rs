@@ -51,7 +51,11 @@ pub struct BlockInfo {
     pub kind: MemberKind,
     pub storey: u32,
     pub grid: [u32; 2],
+    /// Worst spring state of its interfaces (or free debris).
     pub state: BlockState,
+    /// Damage index, 0..1 ([`crate::damage`]).
+    pub index: f32,
+    /// Share of its springs removed, by count (the recording's `block_damage`).
     pub damage: f32,
     pub speed: f64,
     /// Interfaces of the block: neighbour and the count of springs per state.
@@ -117,6 +121,10 @@ pub fn block_info(
             .get(block)
             .and_then(|&s| BlockState::from_u8(s))
             .unwrap_or_default(),
+        index: crate::damage::block_index(model, frame)
+            .get(block)
+            .copied()
+            .unwrap_or(0.0),
         damage: frame.block_damage.get(block).copied().unwrap_or(0.0),
         speed: (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt(),
         interfaces,
@@ -126,7 +134,7 @@ pub fn block_info(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use engine::record::{BlockRecord, InterfaceRecord, MemberRecord};
+    use engine::record::{BlockRecord, InterfaceRecord, MemberRecord, SpringKind, SpringRecord};
 
     /// Two column lines, two storeys, one block per column per storey, and a beam.
     fn model() -> ModelRecord {
@@ -158,6 +166,14 @@ mod tests {
                 spring_start: 0,
                 spring_count: 3,
             }],
+            springs: (0..3)
+                .map(|_| SpringRecord {
+                    interface: 0,
+                    kind: SpringKind::ConcreteCore,
+                    local: [0.0, 0.0],
+                    area: 0.01,
+                })
+                .collect(),
             members: (0..5)
                 .map(|i| MemberRecord {
                     kind: MemberKind::Column,
@@ -194,6 +210,8 @@ mod tests {
         assert_eq!(info.interfaces[0].springs, [1, 1, 0, 0, 1]);
         let first = block_info(&m, &frame, &[[3.0, 4.0, 0.0]], 0).unwrap();
         assert_eq!(first.state, BlockState::Cracked);
+        // Elastic, cracked (0.1) and fractured (1) springs of equal area.
+        assert!((first.index - 1.1 / 3.0).abs() < 1e-6, "{}", first.index);
         assert_eq!(first.speed, 5.0);
         assert!(block_info(&m, &frame, &[], 9).is_none());
     }

@@ -31,6 +31,10 @@ pub struct ViewerState {
     pub snapshot: Option<Snapshot>,
     /// Width / height of the 3-D viewport, for the named views.
     pub viewport_aspect: f32,
+    /// Size of the 3-D viewport in physical pixels (the screenshot's size).
+    pub viewport_pixels: (f32, f32),
+    /// The keyboard-and-mouse help overlay is open.
+    pub show_help: bool,
     camera_fitted: bool,
 }
 
@@ -52,6 +56,8 @@ impl ViewerState {
             message: None,
             snapshot: None,
             viewport_aspect: 16.0 / 9.0,
+            viewport_pixels: (1280.0, 720.0),
+            show_help: false,
             camera_fitted: false,
         }
     }
@@ -86,7 +92,9 @@ impl ViewerState {
     pub fn set_view(&mut self, view: NamedView, aspect: f32) {
         if let Some(s) = &self.snapshot {
             let b = scene::bounds(&self.store.header().model, &s.positions);
+            let orthographic = self.camera.orthographic;
             self.camera = Camera::named(view, &b, aspect);
+            self.camera.orthographic = orthographic;
         }
     }
 
@@ -108,6 +116,56 @@ impl ViewerState {
             scene::pick_boxes(&self.store.header().model, s),
         );
         self.picked
+    }
+
+    /// Writes the view as it is now, annotated like `rubble render` writes it, to
+    /// `path` at `width`×`height` pixels.
+    pub fn screenshot(
+        &mut self,
+        path: &std::path::Path,
+        width: u32,
+        height: u32,
+    ) -> Result<(), crate::offscreen::OffscreenError> {
+        let options = crate::offscreen::RenderOptions {
+            width,
+            height,
+            colour: self.colour,
+            edges: self.edges,
+            annotate: true,
+            ..Default::default()
+        };
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(|source| {
+                crate::offscreen::OffscreenError::Io {
+                    path: dir.to_owned(),
+                    source,
+                }
+            })?;
+        }
+        let mut renderer = crate::offscreen::OffscreenRenderer::new(width, height)?;
+        let image =
+            renderer.render_time(&mut self.store, self.time.time(), &self.camera, &options)?;
+        crate::offscreen::write_png(path, &image)
+    }
+
+    /// Where the screenshot button writes: out/<scene>-t<time>.png.
+    pub fn screenshot_path(&self) -> std::path::PathBuf {
+        let name: String = self
+            .store
+            .header()
+            .scene_name
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        let decimals = crate::annotate::time_decimals(self.store.header().output_interval);
+        let t = self.time.time();
+        std::path::Path::new("out").join(format!("{name}-t{t:.decimals$}.png"))
     }
 
     fn send(&mut self, command: LiveCommand) {

@@ -1,8 +1,9 @@
 //! The egui panels: inspector (colouring, views, counters, picked block, live
 //! controls), timeline with the energy plot, and the 3-D viewport's input.
 
-use egui::{Color32, Pos2, Rect, Sense, Stroke, Ui};
+use egui::{Color32, Rect, Sense, Ui};
 
+use super::controls::{self, Icon, icon_button};
 use super::selection::{block_info, column_blocks, member_blocks, storey_columns};
 use super::state::ViewerState;
 use crate::camera::NamedView;
@@ -11,19 +12,25 @@ use crate::time_control::SPEEDS;
 
 /// Draws all panels and returns the viewport rectangle (in points) left for 3-D.
 pub fn draw(ui: &mut Ui, state: &mut ViewerState) -> Rect {
+    controls::handle_keys(ui, state);
     egui::Panel::right("inspector")
         .default_size(270.0)
         .show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| inspector(ui, state));
         });
     egui::Panel::bottom("timeline")
-        .default_size(170.0)
+        .default_size(240.0)
         .show(ui, |ui| timeline(ui, state));
     let mut viewport = Rect::NOTHING;
     egui::CentralPanel::no_frame().show(ui, |ui| {
         viewport = ui.max_rect();
         viewport_input(ui, state, viewport);
     });
+    controls::help_overlay(ui, state, viewport);
+    if viewport.is_positive() {
+        let px = viewport.size() * ui.ctx().pixels_per_point();
+        state.viewport_pixels = (px.x, px.y);
+    }
     viewport
 }
 
@@ -46,7 +53,31 @@ fn inspector(ui: &mut Ui, state: &mut ViewerState) {
             }
         }
     });
-    ui.checkbox(&mut state.edges, "block edges");
+    ui.checkbox(&mut state.camera.orthographic, "orthographic")
+        .on_hover_text("parallel projection: no perspective, for front, side and top views");
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut state.edges, "block edges");
+        if ui
+            .button("screenshot")
+            .on_hover_text("write the view, annotated as by `rubble render`, to out/")
+            .clicked()
+        {
+            let path = state.screenshot_path();
+            let (w, h) = state.viewport_pixels;
+            let (w, h) = ((w.round() as u32).max(16), (h.round() as u32).max(16));
+            state.message = Some(match state.screenshot(&path, w, h) {
+                Ok(()) => format!("wrote {}", path.display()),
+                Err(e) => e.to_string(),
+            });
+        }
+        if ui
+            .button("help")
+            .on_hover_text("keyboard shortcuts (F1)")
+            .clicked()
+        {
+            state.show_help = !state.show_help;
+        }
+    });
     ui.separator();
     egui::ComboBox::from_id_salt("colour")
         .selected_text(format!("colour: {}", state.colour.name()))
@@ -109,11 +140,15 @@ fn picked(ui: &mut Ui, state: &mut ViewerState) {
         info.grid[1]
     ));
     ui.label(format!(
-        "state: {} · damage {:.0} % · speed {:.2} m/s",
-        info.state.name(),
-        info.damage * 100.0,
-        info.speed
+        "damage index: {:.1} % of capacity lost",
+        info.index * 100.0
     ));
+    ui.label(format!(
+        "worst spring: {} · springs removed {:.0} %",
+        info.state.name(),
+        info.damage * 100.0
+    ));
+    ui.label(format!("speed {:.2} m/s", info.speed));
     ui.label(format!("interfaces: {}", info.interfaces.len()));
     for f in info.interfaces.iter().take(12) {
         let names = ["el", "cr", "yi", "cru", "fr"];
@@ -192,19 +227,25 @@ fn timeline(ui: &mut Ui, state: &mut ViewerState) {
     let range = state.store.time_range();
     let times = state.store.times().to_vec();
     ui.horizontal(|ui| {
-        if ui.button("⏮").on_hover_text("previous frame").clicked() {
+        if icon_button(ui, Icon::First, "first frame (Home)").clicked() {
+            controls::apply(state, controls::Action::First);
+        }
+        if icon_button(ui, Icon::StepBack, "previous frame (Left)").clicked() {
             state.time.step(&times, false);
         }
-        let label = if state.time.is_playing() {
-            "⏸"
+        let (icon, hover) = if state.time.is_playing() {
+            (Icon::Pause, "pause (Space)")
         } else {
-            "▶"
+            (Icon::Play, "play (Space)")
         };
-        if ui.button(label).on_hover_text("play / pause").clicked() {
+        if icon_button(ui, icon, hover).clicked() {
             state.time.toggle_play();
         }
-        if ui.button("⏭").on_hover_text("next frame").clicked() {
+        if icon_button(ui, Icon::StepForward, "next frame (Right)").clicked() {
             state.time.step(&times, true);
+        }
+        if icon_button(ui, Icon::Last, "last frame (End)").clicked() {
+            controls::apply(state, controls::Action::Last);
         }
         let mut speed = state.time.speed();
         egui::ComboBox::from_id_salt("speed")
@@ -225,9 +266,10 @@ fn timeline(ui: &mut Ui, state: &mut ViewerState) {
             state.time.set_follow(follow);
         }
         let frame = state.snapshot.as_ref().map_or(0, |s| s.frame_index);
+        let decimals = crate::annotate::time_decimals(state.store.header().output_interval);
         ui.monospace(format!(
-            "t = {:.4} s   frame {}/{}",
-            state.time.time(),
+            "{}   frame {}/{}",
+            crate::annotate::format_time(state.time.time(), decimals + 1),
             frame + usize::from(!times.is_empty()),
             times.len()
         ));
@@ -242,95 +284,7 @@ fn timeline(ui: &mut Ui, state: &mut ViewerState) {
             state.time.scrub(t, range);
         }
     }
-    energy_plot(ui, state);
-}
-
-/// Energies against time with the cursor; clicking or dragging scrubs.
-fn energy_plot(ui: &mut Ui, state: &mut ViewerState) {
-    let size = egui::vec2(ui.available_width(), ui.available_height().max(60.0));
-    let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
-    let painter = ui.painter_at(rect);
-    painter.rect_filled(rect, 0.0, Color32::from_gray(28));
-    let times = state.store.times();
-    let energies = state.store.energies();
-    let Some((start, end)) = state.store.time_range() else {
-        return;
-    };
-    let span = (end - start).max(1e-9);
-    type Series = (&'static str, Color32, fn(&engine::record::Energies) -> f64);
-    let series: [Series; 6] = [
-        ("kinetic", Color32::from_rgb(90, 170, 255), |e| e.kinetic),
-        ("potential", Color32::from_rgb(120, 220, 120), |e| {
-            e.potential
-        }),
-        ("strain", Color32::from_rgb(240, 200, 60), |e| e.strain),
-        ("damage", Color32::from_rgb(240, 90, 60), |e| e.damage()),
-        ("impact", Color32::from_rgb(200, 120, 230), |e| e.impact),
-        ("input", Color32::from_rgb(200, 200, 200), |e| e.input_work),
-    ];
-    let n = times.len().min(energies.len());
-    let (mut lo, mut hi) = (0.0f64, 0.0f64);
-    for e in &energies[..n] {
-        for (_, _, f) in &series {
-            let v = f(e);
-            if v.is_finite() {
-                lo = lo.min(v);
-                hi = hi.max(v);
-            }
-        }
-    }
-    let vspan = (hi - lo).max(1e-9);
-    let to_screen = |t: f64, v: f64| {
-        Pos2::new(
-            rect.left() + ((t - start) / span) as f32 * rect.width(),
-            rect.bottom() - 14.0 - ((v - lo) / vspan) as f32 * (rect.height() - 20.0),
-        )
-    };
-    // At most two points per horizontal pixel.
-    let stride = (n / (rect.width() as usize * 2).max(1)).max(1);
-    for (name, colour, f) in &series {
-        let points: Vec<Pos2> = (0..n)
-            .step_by(stride)
-            .filter(|&i| f(&energies[i]).is_finite())
-            .map(|i| to_screen(times[i], f(&energies[i])))
-            .collect();
-        if points.len() > 1 {
-            painter.line(points, Stroke::new(1.5, *colour));
-        }
-        let _ = name;
-    }
-    let mut x = rect.left() + 6.0;
-    for (name, colour, _) in &series {
-        let r = painter.text(
-            Pos2::new(x, rect.bottom() - 2.0),
-            egui::Align2::LEFT_BOTTOM,
-            *name,
-            egui::FontId::proportional(11.0),
-            *colour,
-        );
-        x = r.right() + 10.0;
-    }
-    painter.text(
-        rect.right_top() + egui::vec2(-4.0, 2.0),
-        egui::Align2::RIGHT_TOP,
-        format!("{:.3e} J", hi),
-        egui::FontId::proportional(11.0),
-        Color32::GRAY,
-    );
-    let cursor = to_screen(state.time.time(), lo).x;
-    painter.line_segment(
-        [
-            Pos2::new(cursor, rect.top()),
-            Pos2::new(cursor, rect.bottom()),
-        ],
-        Stroke::new(1.5, Color32::WHITE),
-    );
-    if let Some(p) = response.interact_pointer_pos()
-        && (response.clicked() || response.dragged())
-    {
-        let t = start + ((p.x - rect.left()) / rect.width()) as f64 * span;
-        state.time.scrub(t, Some((start, end)));
-    }
+    super::plots::energy_plot(ui, state);
 }
 
 /// Mouse in the 3-D viewport: left drag orbits, right (or shift + left) drag pans,
