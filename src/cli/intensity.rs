@@ -141,7 +141,7 @@ pub fn table(o: &Outcome) -> String {
         if seq.is_empty() {
             let _ = writeln!(
                 s,
-                "* no interface separated: the frame came down in one piece, hinged at its column ends"
+                "* no storey lost its height at a column line: the frame came down in one piece, hinged at its column ends"
             );
         } else {
             let _ = writeln!(

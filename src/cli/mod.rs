@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 pub mod bench;
 mod inspect;
 mod intensity;
+mod outcome;
 mod plot;
 mod render;
 pub mod run;

@@ -88,6 +88,7 @@ pub fn report(
     scene: &engine::scene::Scene,
 ) -> anyhow::Result<()> {
     print_summary(sim, summary, output);
+    crate::cli::outcome::print_outcome(sim);
     if scene.effects.contacts {
         report_collapse(sim, output, &scene.name)?;
     }
@@ -141,28 +142,9 @@ pub fn print_header(name: &str, sim: &Simulation) {
     println!("stages     {}", sim.stage_names().join(" -> "));
 }
 
-/// Collapse mode and debris, and the top-view debris map next to the recording.
+/// The debris figures and the top-view debris map next to the recording, for
+/// a collapse.
 fn report_collapse(sim: &Simulation, output: &Path, name: &str) -> anyhow::Result<()> {
-    if let Some(c) = sim.collapse() {
-        match (c.trigger, c.duration) {
-            (Some(t), Some(d)) => println!(
-                "collapse   triggered at {t:.3} s, lasted {d:.2} s{}",
-                if c.still_moving {
-                    " (still moving at the end)"
-                } else {
-                    ""
-                }
-            ),
-            _ => println!("collapse   no trigger: nothing broke"),
-        }
-        for (s, t) in &c.storey_failures {
-            println!("           storey {s} failed at {t:.3} s");
-        }
-        println!(
-            "mode       roof drop {:.2} m, roof drift {:.2} m towards {:.0} deg, columns tilted {:.1} deg",
-            c.roof_drop, c.roof_drift, c.overturning_direction_deg, c.overturning_angle_deg
-        );
-    }
     if let Some(d) = sim.debris() {
         println!(
             "debris     beyond the footprint: +x {:.2} m, -x {:.2} m, +y {:.2} m, -y {:.2} m; max throw {:.2} m; pile {:.2} m",

@@ -1,5 +1,7 @@
-//! Debris distribution after the collapse: extents beyond the footprint, throw,
-//! pile-height map and mass against distance (DESIGN §3.7).
+//! Debris distribution after a collapse: extents beyond the footprint, throw,
+//! pile-height map and mass against distance. Only blocks that have fallen
+//! count (see [`is_debris`]), placed relative to the ground at the same
+//! instant and measured from the footprint at rest (docs/results.md).
 
 use nalgebra::Vector3;
 
@@ -37,6 +39,22 @@ impl Footprint {
     }
 }
 
+/// A block is debris once it is this far below its level at t = 0, relative
+/// to the ground [m].
+pub const DEBRIS_DROP: f64 = 0.5;
+
+/// Whether block `i` has fallen: down by more than [`DEBRIS_DROP`] relative to
+/// the ground, or separated from every block it was bonded to. Foundations
+/// and blocks removed by a blast are never debris.
+pub fn is_debris(w: &World, i: usize) -> bool {
+    if w.blocks.kinematic[i] || w.removed[i] {
+        return false;
+    }
+    let adj = w.adjacency.of(i);
+    let separated = !adj.is_empty() && adj.iter().all(|&(f, _)| !w.interfaces.active[f as usize]);
+    separated || -super::response::relative_displacement(w, i).z > DEBRIS_DROP
+}
+
 /// Side of a pile-height cell [m].
 pub const CELL: f64 = 1.0;
 
@@ -64,14 +82,15 @@ pub struct DebrisReport {
 impl DebrisReport {
     pub fn compute(w: &World, footprint: Footprint) -> DebrisReport {
         let b = &w.blocks;
-        let live: Vec<usize> = (0..b.len())
-            .filter(|&i| !b.kinematic[i] && !w.removed[i])
-            .collect();
-        // World AABB of each block from its rotated half-extents.
+        let live: Vec<usize> = (0..b.len()).filter(|&i| is_debris(w, i)).collect();
+        // Where each block is relative to the ground, which carries the
+        // footprint with it.
+        let at = |i: usize| b.position[i] - w.ground.displacement;
+        // AABB of each block from its rotated half-extents.
         let aabb = |i: usize| {
             let r = b.rotation[i].abs();
             let h = r * b.half_extents[i];
-            (b.position[i] - h, b.position[i] + h)
+            (at(i) - h, at(i) + h)
         };
         let mut extent = [0.0f64; 4];
         let mut max_throw = 0.0f64;
@@ -85,7 +104,7 @@ impl DebrisReport {
             extent[1] = extent[1].max(footprint.min[0] - a.x);
             extent[2] = extent[2].max(c.y - footprint.max[1]);
             extent[3] = extent[3].max(footprint.min[1] - a.y);
-            max_throw = max_throw.max(footprint.distance(b.position[i].x, b.position[i].y));
+            max_throw = max_throw.max(footprint.distance(at(i).x, at(i).y));
             lo = lo.inf(&a);
             hi = hi.sup(&c);
         }
@@ -122,7 +141,7 @@ impl DebrisReport {
         }
         let mut mass_by_distance = Vec::new();
         for &i in &live {
-            let d = footprint.distance(b.position[i].x, b.position[i].y);
+            let d = footprint.distance(at(i).x, at(i).y);
             let band = if d <= 0.0 {
                 0
             } else {

@@ -272,7 +272,7 @@ impl Simulation {
         self.collapse.as_ref()
     }
 
-    /// Debris distribution, once a run has ended.
+    /// Debris distribution, once a run has ended in a collapse.
     pub fn debris(&self) -> Option<&crate::metrics::DebrisReport> {
         self.debris.as_ref()
     }
@@ -408,7 +408,8 @@ impl Simulation {
             }
             if self.world.time >= next_output - 1e-9 * self.output_interval {
                 self.tracker.observe(&self.world);
-                match self.output.emit(&mut self.world, sinks) {
+                let sent = self.tracker.send(sinks);
+                match sent.and_then(|()| self.output.emit(&mut self.world, sinks)) {
                     Ok(()) => {}
                     // The live window was closed: the user ended the run.
                     Err(SinkError::Disconnected) => {
@@ -451,6 +452,7 @@ impl Simulation {
             if let Err(e) = r {
                 // Keep what happened up to the failure: one last frame.
                 self.tracker.observe(&self.world);
+                let _ = self.tracker.send(sinks);
                 let _ = self.output.emit(&mut self.world, sinks);
                 status = RunStatus::NonFinite { message: e.0 };
                 break;
@@ -462,16 +464,16 @@ impl Simulation {
         }
         progress(&self.progress(start_time, wall));
         self.tracker.observe(&self.world);
-        let collapse = crate::metrics::CollapseReport::compute(
-            &self.world,
-            &self.tracker,
-            &self.header.model.initial_positions,
-        );
-        let debris = crate::metrics::DebrisReport::compute(&self.world, self.footprint);
+        let collapse = crate::metrics::CollapseReport::compute(&self.world, &self.tracker);
         let mut metrics = collapse.metrics();
-        metrics.extend(debris.metrics(self.building_height()));
+        // Debris only for a collapse: a standing frame leaves none.
+        self.debris = collapse
+            .collapsed
+            .then(|| crate::metrics::DebrisReport::compute(&self.world, self.footprint));
+        if let Some(d) = &self.debris {
+            metrics.extend(d.metrics(self.building_height()));
+        }
         self.collapse = Some(collapse);
-        self.debris = Some(debris);
         let summary = RunSummary {
             status,
             steps: self.world.step,

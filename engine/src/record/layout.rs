@@ -142,6 +142,7 @@ pub struct GrowingDatasets {
     pub event_interface: Dataset,
     pub event_spring: Dataset,
     pub summary: SummaryDatasets,
+    pub response: super::response::ResponseDatasets,
 }
 
 /// Handles of the summary datasets: empty until the run finishes, one row after
@@ -192,13 +193,13 @@ pub fn write_string_attr(loc: &hdf5::Location, name: &str, value: &str) -> hdf5:
         .write_scalar(&varlen(value))
 }
 
-fn write_names_attr(ds: &Dataset, name: &str, names: &[&str]) -> hdf5::Result<()> {
+pub(super) fn write_names_attr(ds: &Dataset, name: &str, names: &[&str]) -> hdf5::Result<()> {
     let values: Vec<VarLenUnicode> = names.iter().map(|n| varlen(n)).collect();
     ds.new_attr_builder().with_data(&values[..]).create(name)?;
     Ok(())
 }
 
-fn write_units(ds: &Dataset, units: &str) -> hdf5::Result<()> {
+pub(super) fn write_units(ds: &Dataset, units: &str) -> hdf5::Result<()> {
     write_string_attr(ds, ATTR_UNITS, units)
 }
 
@@ -270,6 +271,8 @@ pub fn create_layout(file: &File, header: &RecordingHeader) -> hdf5::Result<Grow
     let event_spring = growing::<u32>(&events, "spring", &[], SMALL)?;
 
     let summary = create_summary(&summary)?;
+    let storeys = crate::metrics::Levels::of_model(&header.model).storey_heights();
+    let response = super::response::create(file, &storeys)?;
     Ok(GrowingDatasets {
         time,
         positions,
@@ -285,6 +288,7 @@ pub fn create_layout(file: &File, header: &RecordingHeader) -> hdf5::Result<Grow
         event_interface,
         event_spring,
         summary,
+        response,
     })
 }
 
@@ -329,6 +333,15 @@ fn create_summary(summary: &Group) -> hdf5::Result<SummaryDatasets> {
         debris_heights,
         debris_mass,
     })
+}
+
+/// A growing dataset of small unfiltered rows (histories read whole).
+pub(super) fn growing_plain<T: H5Type>(
+    group: &Group,
+    name: &str,
+    row: &[usize],
+) -> hdf5::Result<Dataset> {
+    growing::<T>(group, name, row, SMALL)
 }
 
 /// An empty dataset extendable along its first axis, rows of shape `row`. A

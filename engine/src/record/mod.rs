@@ -5,6 +5,7 @@ pub mod control;
 pub mod frame;
 pub mod layout;
 pub mod reader;
+pub mod response;
 pub mod sink;
 pub mod writer;
 
@@ -14,5 +15,6 @@ mod tests;
 pub use control::LiveCommand;
 pub use frame::*;
 pub use reader::{Recording, RecordingError};
+pub use response::{ResponseHistory, ResponseSample};
 pub use sink::{ChannelSink, FrameSink, LiveMessage, SinkError};
 pub use writer::Recorder;

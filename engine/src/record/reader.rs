@@ -272,6 +272,12 @@ impl Recording {
         })
     }
 
+    /// Response histories of every frame (drift, base reactions, ground
+    /// motion); `None` for a recording made before they were recorded.
+    pub fn response(&self) -> Result<Option<super::ResponseHistory>> {
+        super::response::read(&self.file, &self.times).map_err(|e| self.hdf5(e))
+    }
+
     /// Energies of every frame, in frame order (for plots).
     pub fn energies_all(&self) -> Result<Vec<Energies>> {
         let count = self.frame_count();

@@ -1,5 +1,6 @@
 //! Where frames go: the HDF5 recorder, a live channel to the viewer, or both.
 
+use super::response::ResponseSample;
 use super::{Event, Frame, RecordingHeader, RunSummary};
 
 /// Error of a frame sink (disk full, viewer gone, ...).
@@ -17,6 +18,11 @@ pub enum SinkError {
 pub trait FrameSink: Send {
     fn frame(&mut self, frame: Frame) -> Result<(), SinkError>;
     fn events(&mut self, events: &[Event]) -> Result<(), SinkError>;
+    /// The response histories' row of the frame that follows (sinks that keep
+    /// no histories ignore it).
+    fn response(&mut self, _sample: &ResponseSample) -> Result<(), SinkError> {
+        Ok(())
+    }
     /// Flushes and closes; the summary is written last.
     fn finish(self: Box<Self>, summary: &RunSummary) -> Result<(), SinkError>;
 }

@@ -19,6 +19,7 @@ use hdf5::{Dataset, File, H5Type};
 use ndarray::ArrayViewD;
 
 use super::layout::{self, GrowingDatasets, MessageString, NameString};
+use super::response::ResponseSample;
 use super::{Event, Frame, FrameSink, RecordingHeader, RunStatus, RunSummary, SinkError};
 
 /// Longest time frames wait in the writer before they are committed while the
@@ -30,6 +31,7 @@ const QUEUE_BYTES: usize = 256 << 20;
 enum Command {
     Frame(Box<Frame>),
     Events(Vec<Event>),
+    Response(Box<ResponseSample>),
     /// Commit, then answer.
     Sync(Sender<()>),
     Finish(Box<RunSummary>),
@@ -178,6 +180,10 @@ impl FrameSink for Recorder {
         self.send(Command::Events(events.to_vec()))
     }
 
+    fn response(&mut self, sample: &ResponseSample) -> Result<(), SinkError> {
+        self.send(Command::Response(Box::new(sample.clone())))
+    }
+
     fn finish(mut self: Box<Self>, summary: &RunSummary) -> Result<(), SinkError> {
         self.send(Command::Finish(Box::new(summary.clone())))?;
         self.join_writer()
@@ -210,6 +216,8 @@ struct FileWriter {
     /// Rows in the event datasets other than `events/time`.
     events: usize,
     pending_event_times: Vec<f64>,
+    /// Rows in the response datasets.
+    responses: usize,
 }
 
 impl FileWriter {
@@ -228,6 +236,7 @@ impl FileWriter {
             pending_times: Vec::new(),
             events: 0,
             pending_event_times: Vec::new(),
+            responses: 0,
         })
     }
 
@@ -247,6 +256,11 @@ impl FileWriter {
                 match command {
                     Command::Frame(frame) => self.append_frame(&frame),
                     Command::Events(events) => self.append_events(&events),
+                    Command::Response(r) => {
+                        self.sets.response.append(self.responses, &r).map(|()| {
+                            self.responses += 1;
+                        })
+                    }
                     // On failure `done` drops unanswered and `sync` reports the error.
                     Command::Sync(done) => self.commit().map(|()| {
                         let _ = done.send(());
@@ -406,7 +420,12 @@ impl FileWriter {
 
 /// Extends `ds` along its first axis to `at + shape[0]` rows and writes `data`
 /// (row-major, of `shape`) there.
-fn put_rows<T: H5Type>(ds: &Dataset, at: usize, shape: &[usize], data: &[T]) -> hdf5::Result<()> {
+pub(super) fn put_rows<T: H5Type>(
+    ds: &Dataset,
+    at: usize,
+    shape: &[usize],
+    data: &[T],
+) -> hdf5::Result<()> {
     let mut extent = ds.shape();
     extent[0] = at + shape[0];
     extent[1..].copy_from_slice(&shape[1..]);

@@ -308,25 +308,13 @@ impl Watch {
     fn place(&self, e: &Event) -> FirstYield {
         let m = &self.header.model;
         let iface = &m.interfaces[e.interface as usize];
-        let (a, b) = (iface.block_a as usize, iface.block_b as usize);
-        let (ka, kb) = (m.blocks[a].kind, m.blocks[b].kind);
-        let is_column = |k| k == MemberKind::Column;
-        let (column_end, storey, place) = if is_column(ka) != is_column(kb) {
-            let (col, other) = if is_column(ka) { (a, b) } else { (b, a) };
-            let end = if m.initial_positions[other][2] < m.initial_positions[col][2] {
-                "bottom"
-            } else {
-                "top"
-            };
-            let s = m.blocks[col].storey;
-            (true, s, format!("column end, storey {s}, {end}"))
-        } else if ka == MemberKind::Beam || kb == MemberKind::Beam {
-            let s = m.blocks[a].storey;
-            (false, s, format!("beam, level {s}"))
-        } else {
-            let s = m.blocks[a].storey;
-            (false, s, format!("{} inside, storey {s}", ka.name()))
+        let side = |blk: u32| crate::metrics::damage::Side {
+            kind: m.blocks[blk as usize].kind,
+            storey: m.blocks[blk as usize].storey,
+            z: m.initial_positions[blk as usize][2],
         };
+        let (column_end, storey, place) =
+            crate::metrics::damage::place(side(iface.block_a), side(iface.block_b));
         FirstYield {
             time: e.time,
             place,
