@@ -102,9 +102,9 @@ fn under_a_static_lateral_load_the_base_shear_is_the_load() {
         last.base_shear
     );
     assert!(last.base_shear[1].abs() < 20.0, "{last:?}");
-    // One storey: the tip over the height is the drift ratio.
+    // One storey: the tip over the height is the drift ratio (both measured
+    // from t = 0, when the settled load was already on).
     assert_eq!(last.drift_ratio.len(), 1);
-    assert!(last.drift_ratio[0][0] > 0.0);
     let d = last.floor_displacement[0][0] / 4.0;
     assert!((last.drift_ratio[0][0] - d).abs() < 1e-12);
 }

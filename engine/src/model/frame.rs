@@ -125,8 +125,6 @@ pub fn generate(scene: &Scene) -> Model {
             continue;
         }
         // Floor blocks at level k.
-        let floor_area_mass =
-            |ax: f64, ay: f64| ax * ay * (f.slab_thickness * density(s_col) + f.floor_extra_mass);
         for (i, &x) in xs.iter().enumerate() {
             for (j, &y) in ys.iter().enumerate() {
                 let zc = z_top - depth / 2.0;
@@ -175,10 +173,17 @@ pub fn generate(scene: &Scene) -> Model {
                             storey: k as u32,
                             grid: [i as u32, j as u32],
                         };
-                        // Lumped mass: the beams, joint and slab of the region.
-                        let mass =
-                            slab_column_mass(scene, k, (x1 - x0, y1 - y0), (cb, ch), has_x, has_y)
-                                + floor_area_mass(x1 - x0, y1 - y0);
+                        // Lumped mass: the beams, joint and slab of the region,
+                        // the slab less the plan the full-depth beams and
+                        // joint already fill.
+                        let (ax, ay) = (x1 - x0, y1 - y0);
+                        let [bx, by] = beam_widths(scene, k);
+                        let full_depth = cb * ch
+                            + if has_x { (ax - cb).max(0.0) * bx } else { 0.0 }
+                            + if has_y { (ay - ch).max(0.0) * by } else { 0.0 };
+                        let mass = slab_column_mass(scene, k, (ax, ay), (cb, ch), has_x, has_y)
+                            + (ax * ay - full_depth).max(0.0) * f.slab_thickness * density(s_col)
+                            + ax * ay * f.floor_extra_mass;
                         b.block(centre, half, mass, false, info)
                     }
                 };
@@ -195,7 +200,15 @@ pub fn generate(scene: &Scene) -> Model {
         }
         // Beams (beam-column-joint) or floor-to-floor bonds (slab-column).
         let total_beam_len = beam_length_sum(&xs, &ys, cb, ch, has_x, has_y);
-        let slab_mass = floor_area_mass(plan_x, plan_y);
+        // The slab over the gross plan, to the columns' outer faces where there
+        // are bays, less the plan of the full-depth beams and joints that
+        // already carry its depth (docs/scene-format.md, floor mass).
+        let gross = |has: bool, plan: f64, face: f64| if has { plan + face } else { plan };
+        let gross_area = gross(has_x, plan_x, cb) * gross(has_y, plan_y, ch);
+        let full_depth_area = (xs.len() * ys.len()) as f64 * cb * ch
+            + beam_plan_area(&xs, &ys, (cb, ch), beam_widths(scene, k), (has_x, has_y));
+        let slab_mass = (gross_area - full_depth_area).max(0.0) * f.slab_thickness * density(s_col)
+            + gross_area * f.floor_extra_mass;
         for (axis, along, n_lines, s_beam) in [
             (Axis::X, &xs, ys.len(), f.beam_x_section[k - 1]),
             (Axis::Y, &ys, xs.len(), f.beam_y_section[k - 1]),
@@ -285,6 +298,33 @@ fn beam_length_sum(xs: &[f64], ys: &[f64], cb: f64, ch: f64, has_x: bool, has_y:
         sum += ((ys[ys.len() - 1] - ys[0]) - (ys.len() - 1) as f64 * ch) * xs.len() as f64;
     }
     sum
+}
+
+/// Widths of the x and y beams of level `k` [m].
+fn beam_widths(scene: &Scene, k: usize) -> [f64; 2] {
+    let f = &scene.frame;
+    [
+        scene.sections[f.beam_x_section[k - 1]].b,
+        scene.sections[f.beam_y_section[k - 1]].b,
+    ]
+}
+
+/// Plan area of the beams of one level between the column faces [m²].
+fn beam_plan_area(
+    xs: &[f64],
+    ys: &[f64],
+    (cb, ch): (f64, f64),
+    [bx, by]: [f64; 2],
+    (has_x, has_y): (bool, bool),
+) -> f64 {
+    let mut a = 0.0;
+    if has_x {
+        a += ((xs[xs.len() - 1] - xs[0]) - (xs.len() - 1) as f64 * cb) * ys.len() as f64 * bx;
+    }
+    if has_y {
+        a += ((ys[ys.len() - 1] - ys[0]) - (ys.len() - 1) as f64 * ch) * xs.len() as f64 * by;
+    }
+    a
 }
 
 /// Mass of the beams, joint and slab in a slab-column floor block's tributary
