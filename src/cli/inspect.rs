@@ -74,6 +74,9 @@ fn report(rec: &Recording) -> anyhow::Result<String> {
         writeln!(w, "  by cause       {}", counts(&by_cause))?;
     }
 
+    if let Some(r) = rec.response()? {
+        write_response(w, &r)?;
+    }
     match rec.summary() {
         Some(summary) => write_summary(w, &summary)?,
         None => writeln!(
@@ -133,6 +136,53 @@ fn write_summary(w: &mut String, s: &RunSummary) -> anyhow::Result<()> {
             writeln!(w, "    {name:<width$}  {value}")?;
         }
     }
+    Ok(())
+}
+
+/// Peaks of the response histories over the main phase (t >= 0).
+fn write_response(w: &mut String, r: &engine::record::ResponseHistory) -> anyhow::Result<()> {
+    writeln!(
+        w,
+        "response         peaks over t >= 0, relative to the ground"
+    )?;
+    for (k, h) in r.storey_height.iter().enumerate() {
+        let drift = r.peak(0.0, |s| s.drift_ratio[k][0].hypot(s.drift_ratio[k][1]));
+        let disp = r.peak(0.0, |s| {
+            s.floor_displacement[k][0].hypot(s.floor_displacement[k][1])
+        });
+        writeln!(
+            w,
+            "  storey {} ({h:.2} m)  drift ratio {:.3} %, floor displacement {disp:.4} m",
+            k + 1,
+            drift * 100.0
+        )?;
+    }
+    writeln!(
+        w,
+        "  base shear     x {:.1} kN, y {:.1} kN",
+        r.peak(0.0, |s| s.base_shear[0]) / 1e3,
+        r.peak(0.0, |s| s.base_shear[1]) / 1e3
+    )?;
+    writeln!(
+        w,
+        "  vertical reaction {:.1} kN",
+        r.peak(0.0, |s| s.vertical_reaction) / 1e3
+    )?;
+    writeln!(
+        w,
+        "  roof acceleration {:.3} m/s2",
+        r.peak(0.0, |s| s.roof_acceleration[0]
+            .hypot(s.roof_acceleration[1]))
+    )?;
+    writeln!(
+        w,
+        "  ground         acceleration {:.3} m/s2, velocity {:.3} m/s, displacement {:.3} m",
+        r.peak(0.0, |s| s.ground_acceleration[0]
+            .hypot(s.ground_acceleration[1])),
+        r.peak(0.0, |s| s.ground_velocity[0].hypot(s.ground_velocity[1])),
+        r.peak(0.0, |s| s.ground_displacement[0]
+            .hypot(s.ground_displacement[1]))
+    )?;
     Ok(())
 }
 

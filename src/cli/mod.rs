@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 pub mod bench;
+mod export;
 mod inspect;
 mod intensity;
 mod outcome;
@@ -42,6 +43,8 @@ pub enum Command {
         /// The recording (.h5) to inspect.
         file: PathBuf,
     },
+    /// Write a recording's histories, events and summary as CSV files.
+    Export(export::ExportArgs),
     /// Show a recording in a window (or a scene, simulated live).
     View(view::ViewArgs),
     /// Draw a recording off-screen to PNG (one instant or a series, optionally a GIF).
@@ -54,6 +57,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Bench(args) => bench::run(args),
         Command::Inspect { file } => inspect::run(&file),
         Command::Study { what } => study::run(what),
+        Command::Export(args) => export::run(args),
         Command::View(args) => view::run(args),
         Command::Render(args) => render::run(args),
     }
