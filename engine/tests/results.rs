@@ -77,6 +77,10 @@ fn under_gravity_the_vertical_reaction_is_the_weight() {
         .map(|i| b.mass[i] * engine::scene::G)
         .sum();
     let last = samples.last().unwrap();
+    println!(
+        "vertical reaction {:.1} N, weight {weight:.1} N",
+        last.vertical_reaction
+    );
     let err = (last.vertical_reaction - weight).abs() / weight;
     assert!(
         err < 0.01,
@@ -95,6 +99,7 @@ fn under_a_static_lateral_load_the_base_shear_is_the_load() {
     let text = model("column.toml").replace("end_time_s = 0.5", "end_time_s = 0.1");
     let (_, samples, _) = run(&text);
     let last = samples.last().unwrap();
+    println!("base shear {:?} N under 20 kN", last.base_shear);
     let err = (last.base_shear[0] - 20e3).abs() / 20e3;
     assert!(
         err < 0.01,
@@ -131,6 +136,7 @@ fn a_frame_riding_the_ground_drifts_only_elastically_and_leaves_no_debris() {
         |f: &dyn Fn(&ResponseSample) -> f64| main.iter().map(|s| f(s).abs()).fold(0.0, f64::max);
     let ground = peak(&|s| s.ground_displacement[0]);
     let roof = peak(&|s| s.floor_displacement[0][0]);
+    println!("riding the ground: ground {ground:.4} m, roof relative {roof:.5} m");
     assert!(ground > 0.05, "the ground moved {ground} m");
     assert!(
         roof < 0.05 * ground,
@@ -157,6 +163,10 @@ fn the_three_storey_frame_under_el_centro_stands() {
         .replace("target_pga_g = 0.8", "target_pga_g = 0.8\nduration_s = 2.5");
     let (sim, samples) = run_in_models(&text);
     let c = sim.collapse().unwrap();
+    println!(
+        "El Centro 2.5 s: collapsed {}, peak drift {:?}, roof drop {:.4} m, {:?}",
+        c.collapsed, c.peaks.drift, c.roof_drop, c.damage
+    );
     assert!(!c.collapsed, "{c:?}");
     assert!(c.mode.is_none() && c.duration.is_none());
     assert!(sim.debris().is_none());
@@ -190,6 +200,10 @@ fn the_frame_without_its_front_columns_collapses() {
         model("frame-3storey-column-removal.toml").replace("end_time_s = 5.0", "end_time_s = 1.5");
     let (sim, _) = run_in_models(&text);
     let c = sim.collapse().unwrap();
+    println!(
+        "column removal 1.5 s: collapse at {:?}, storeys {:?}, mode {:?}",
+        c.collapse_time, c.storey_failures, c.mode
+    );
     assert!(c.collapsed, "{c:?}");
     assert_eq!(c.storey_failures.first().map(|f| f.0), Some(1), "{c:?}");
     assert!(c.mode.is_some());
