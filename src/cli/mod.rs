@@ -7,8 +7,10 @@ use clap::{Parser, Subcommand};
 
 mod applied_motion;
 pub mod bench;
+mod export;
 mod inspect;
 mod intensity;
+mod outcome;
 mod plot;
 mod render;
 pub mod run;
@@ -42,6 +44,8 @@ pub enum Command {
         /// The recording (.h5) to inspect.
         file: PathBuf,
     },
+    /// Write a recording's histories, events and summary as CSV files.
+    Export(export::ExportArgs),
     /// Show a recording in a window (or a scene, simulated live).
     View(view::ViewArgs),
     /// Draw a recording off-screen to PNG (one instant or a series, optionally a GIF).
@@ -54,6 +58,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Bench(args) => bench::run(args),
         Command::Inspect { file } => inspect::run(&file),
         Command::Study { what } => study::run(what),
+        Command::Export(args) => export::run(args),
         Command::View(args) => view::run(args),
         Command::Render(args) => render::run(args),
     }

@@ -392,6 +392,7 @@ fn three_stacks() -> (RecordingHeader, Frame) {
             ..ModelRecord::default()
         },
         output_interval: 0.1,
+        ground_motion: None,
     };
     let b = BlockState::Broken as u8;
     let frame = Frame {

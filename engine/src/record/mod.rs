@@ -6,6 +6,7 @@ pub mod frame;
 pub mod ground_motion;
 pub mod layout;
 pub mod reader;
+pub mod response;
 pub mod sink;
 pub mod writer;
 
@@ -16,5 +17,6 @@ pub use control::LiveCommand;
 pub use frame::*;
 pub use ground_motion::{AppliedComponent, AppliedGroundMotion};
 pub use reader::{Recording, RecordingError};
+pub use response::{ResponseHistory, ResponseSample};
 pub use sink::{ChannelSink, FrameSink, LiveMessage, SinkError};
 pub use writer::Recorder;
