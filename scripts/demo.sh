@@ -8,7 +8,7 @@ scene="${1:-models/frame-3storey-column-removal.toml}"
 stem="$(basename "$scene" .toml)"
 cargo build --release --bin rubble
 mkdir -p out
-./target/release/rubble run "$scene" -o "out/$stem.h5"
-./target/release/rubble render "out/$stem.h5" --time 0 --out "out/$stem-start.png"
-./target/release/rubble render "out/$stem.h5" --out "out/$stem.png"
+./target/release/rubble run "$scene" -o "out/$stem.h5" --force
+./target/release/rubble render "out/$stem.h5" --time 0 --out "out/$stem-start.png" --force
+./target/release/rubble render "out/$stem.h5" --out "out/$stem.png" --force
 echo "recording out/$stem.h5; pictures out/$stem-start.png (t = 0), out/$stem.png (end)"

@@ -8,9 +8,12 @@ use clap::{Parser, Subcommand};
 pub mod bench;
 mod inspect;
 mod intensity;
+pub mod out;
+mod outputs;
 mod plot;
 mod render;
 pub mod run;
+mod signals;
 pub mod study;
 mod view;
 

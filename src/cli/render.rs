@@ -28,9 +28,9 @@ pub struct RenderArgs {
     /// With --every: also write an animated DIR/series.gif.
     #[arg(long, requires = "every")]
     pub gif: bool,
-    #[arg(long, default_value_t = 1280)]
+    #[arg(long, default_value_t = 1280, value_parser = clap::value_parser!(u32).range(1..))]
     pub width: u32,
-    #[arg(long, default_value_t = 720)]
+    #[arg(long, default_value_t = 720, value_parser = clap::value_parser!(u32).range(1..))]
     pub height: u32,
     /// iso, front, side, top, or "eye=x,y,z;target=x,y,z".
     #[arg(long, default_value = "iso")]
@@ -47,6 +47,9 @@ pub struct RenderArgs {
     /// With --bench: number of blocks.
     #[arg(long, default_value_t = 10_000)]
     pub blocks: usize,
+    /// Replace existing pictures (each once the new one is complete).
+    #[arg(long)]
+    pub force: bool,
 }
 
 pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
@@ -70,10 +73,23 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
     };
     let mut store = viewer::store::open_recording(&file, false)
         .with_context(|| format!("opening {}", file.display()))?;
+    let overwrite = super::outputs::overwrite(args.force);
     if let Some(every) = args.every {
         let dir = args.out_dir.expect("clap requires --out-dir with --every");
-        let written =
-            viewer::offscreen::render_series(&mut store, every, &dir, args.gif, &options)?;
+        let range = store
+            .time_range()
+            .context("the recording holds no frames")?;
+        let interval = store.header().output_interval;
+        let n = super::outputs::series_length(range, every, store.frame_count(), interval)?;
+        let mut names: Vec<String> = (0..n).map(|k| format!("frame_{k:05}.png")).collect();
+        if args.gif {
+            names.push("series.gif".into());
+        }
+        let written = super::outputs::write_series(&dir, &names, overwrite, |staging| {
+            let drawn =
+                viewer::offscreen::render_series(&mut store, every, staging, args.gif, &options)?;
+            Ok(drawn)
+        })?;
         println!("wrote {} files to {}", written.len(), dir.display());
     } else {
         let time = match args.time {
@@ -83,7 +99,12 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
                 .map(|r| r.1)
                 .context("the recording holds no frames")?,
         };
-        viewer::offscreen::render_png(&mut store, time, &args.out, &options)?;
+        super::outputs::check(&[&args.out], std::slice::from_ref(&file), overwrite)?;
+        super::outputs::write_atomically(&args.out, overwrite, |partial| {
+            Ok(viewer::offscreen::render_png(
+                &mut store, time, partial, &options,
+            )?)
+        })?;
         println!("wrote {} (t = {time} s)", args.out.display());
     }
     Ok(ExitCode::SUCCESS)

@@ -3,43 +3,68 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use engine::pipeline::Simulation;
-use engine::record::{FrameSink, Recorder, RunStatus, RunSummary};
+use engine::record::{FrameSink, Overwrite, Recorder, RunStatus, RunSummary};
+
+use super::outputs;
 
 #[derive(clap::Args, Debug)]
 pub struct RunArgs {
     /// Scene file (TOML), e.g. models/frame-3storey-bcj.toml.
     pub scene: PathBuf,
-    /// Recording to write (HDF5); default: out/<scene name>.h5.
+    /// Recording to write (HDF5); default: out/<scene name>.h5, or
+    /// out/<scene name>-2.h5, -3, ... when that is taken.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,
+    /// Replace an existing recording (and debris map) once the new one is complete.
+    #[arg(long)]
+    pub force: bool,
+    /// Largest estimated model memory accepted [GiB]; bigger models are refused
+    /// before they are generated.
+    #[arg(long, value_name = "GB", default_value_t = 8.0)]
+    pub max_memory_gb: f64,
 }
 
-/// Default recording path for a scene file.
+/// Default recording path for a scene file: `out/<stem>.h5`, numbered
+/// (`out/<stem>-2.h5`, ...) so that it never replaces an earlier run.
 pub fn default_output(scene: &Path) -> PathBuf {
-    let stem = scene
-        .file_stem()
-        .map_or("run".into(), |s| s.to_string_lossy().into_owned());
-    PathBuf::from("out").join(format!("{stem}.h5"))
+    outputs::numbered_recording(scene)
 }
+
+/// Exit status of a run whose recording could not be written.
+pub const EXIT_WRITE_FAILED: u8 = 3;
 
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let scene = engine::scene::load(&args.scene)?;
-    let model = engine::model::Model::from_scene(&scene);
-    let mut sim = Simulation::new(&scene, model)?;
+    let overwrite = outputs::overwrite(args.force);
     let output = args
         .output
         .clone()
         .unwrap_or_else(|| default_output(&args.scene));
-    let recorder = create_recorder(&output, &sim)?;
+    let map = outputs::debris_map_path(&output);
+    let mut written = vec![output.as_path()];
+    if scene.effects.contacts {
+        written.push(&map);
+    }
+    outputs::check(
+        &written,
+        &outputs::scene_inputs(&args.scene, &scene),
+        overwrite,
+    )?;
+    let max_bytes = (args.max_memory_gb.max(0.0) * (1u64 << 30) as f64) as u64;
+    engine::model::size::check(&scene, max_bytes)?;
+    let model = engine::model::Model::from_scene(&scene);
+    let mut sim = Simulation::new(&scene, model)?;
+    let recorder = create_recorder_with(&output, &sim, overwrite)?;
+    let partial = recorder.partial_path().to_path_buf();
     let mut sinks: Vec<Box<dyn FrameSink>> = vec![Box::new(recorder)];
 
     let stop = stop_on_ctrl_c();
@@ -55,28 +80,47 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         ));
     });
     bar.finish_and_clear();
+    let mut finished = Ok(());
     for s in sinks {
-        s.finish(&summary)?;
+        finished = finished.and(s.finish(&summary));
     }
-    report(&sim, &summary, &output, &scene)?;
+    if let Err(e) = finished {
+        // A write failure (full disk, I/O error): what was committed stays readable.
+        print_summary(&sim, &summary, &partial);
+        eprintln!("error: {e}");
+        eprintln!(
+            "the frames written before the failure are readable in {}",
+            partial.display()
+        );
+        return Ok(ExitCode::from(EXIT_WRITE_FAILED));
+    }
+    report_with(&sim, &summary, &output, &scene, overwrite)?;
     Ok(exit_code(&summary.status))
 }
 
-/// A flag that Ctrl-C raises: the run then stops with a readable recording.
+/// A flag that Ctrl-C, SIGTERM and SIGHUP raise: the run then stops at the next
+/// step with a complete, readable recording (see [`super::signals`]).
 pub fn stop_on_ctrl_c() -> Arc<AtomicBool> {
-    let stop = Arc::new(AtomicBool::new(false));
-    let flag = stop.clone();
-    // A second Ctrl-C while the first is handled falls through to the default.
-    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed));
-    stop
+    super::signals::stop_flag()
 }
 
-/// Creates the recording (and its folder) for a simulation.
+/// Creates the recording (and its folder) for a simulation; an existing file
+/// at `output` is refused.
 pub fn create_recorder(output: &Path, sim: &Simulation) -> anyhow::Result<Recorder> {
+    create_recorder_with(output, sim, Overwrite::Refuse)
+}
+
+/// Creates the recording (and its folder); `overwrite` says whether an existing
+/// file at `output` is replaced once the new one is complete.
+pub fn create_recorder_with(
+    output: &Path,
+    sim: &Simulation,
+    overwrite: Overwrite,
+) -> anyhow::Result<Recorder> {
     if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
-    Ok(Recorder::create(output, sim.header())?)
+    Ok(Recorder::create_with(output, sim.header(), overwrite)?)
 }
 
 /// The end-of-run report, with the collapse and debris figures when the scene
@@ -87,19 +131,32 @@ pub fn report(
     output: &Path,
     scene: &engine::scene::Scene,
 ) -> anyhow::Result<()> {
+    report_with(sim, summary, output, scene, Overwrite::Refuse)
+}
+
+/// [`report`], replacing an existing debris map under [`Overwrite::Replace`].
+pub fn report_with(
+    sim: &Simulation,
+    summary: &RunSummary,
+    output: &Path,
+    scene: &engine::scene::Scene,
+    overwrite: Overwrite,
+) -> anyhow::Result<()> {
     print_summary(sim, summary, output);
     if scene.effects.contacts {
-        report_collapse(sim, output, &scene.name)?;
+        report_collapse(sim, output, &scene.name, overwrite)?;
     }
     Ok(())
 }
 
-/// Exit status: 0 completed, 130 interrupted (as for Ctrl-C), 2 non-finite.
+/// Exit status: 0 completed, 2 non-finite, 3 recording failed, and for a run
+/// stopped by a signal 128 + its number (130 Ctrl-C, 143 SIGTERM, 129 SIGHUP).
 pub fn exit_code(status: &RunStatus) -> ExitCode {
     match status {
         RunStatus::Completed => ExitCode::SUCCESS,
-        RunStatus::Interrupted { .. } => ExitCode::from(130),
+        RunStatus::Interrupted { .. } => ExitCode::from(super::signals::exit_status()),
         RunStatus::NonFinite { .. } => ExitCode::from(2),
+        RunStatus::RecordingFailed { .. } => ExitCode::from(EXIT_WRITE_FAILED),
     }
 }
 
@@ -142,7 +199,12 @@ pub fn print_header(name: &str, sim: &Simulation) {
 }
 
 /// Collapse mode and debris, and the top-view debris map next to the recording.
-fn report_collapse(sim: &Simulation, output: &Path, name: &str) -> anyhow::Result<()> {
+fn report_collapse(
+    sim: &Simulation,
+    output: &Path,
+    name: &str,
+    overwrite: Overwrite,
+) -> anyhow::Result<()> {
     if let Some(c) = sim.collapse() {
         match (c.trigger, c.duration) {
             (Some(t), Some(d)) => println!(
@@ -168,13 +230,14 @@ fn report_collapse(sim: &Simulation, output: &Path, name: &str) -> anyhow::Resul
             "debris     beyond the footprint: +x {:.2} m, -x {:.2} m, +y {:.2} m, -y {:.2} m; max throw {:.2} m; pile {:.2} m",
             d.extent[0], d.extent[1], d.extent[2], d.extent[3], d.max_throw, d.max_height
         );
-        let map = output.with_file_name(format!(
-            "{}-debris.png",
-            output
-                .file_stem()
-                .map_or("run".into(), |s| s.to_string_lossy())
-        ));
-        engine::metrics::map::draw(d, &map, &format!("Debris: {name}"))?;
+        let map = outputs::debris_map_path(output);
+        outputs::write_atomically(&map, overwrite, |partial| {
+            Ok(engine::metrics::map::draw(
+                d,
+                partial,
+                &format!("Debris: {name}"),
+            )?)
+        })?;
         println!("debris map {}", map.display());
     }
     Ok(())

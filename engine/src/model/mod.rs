@@ -5,6 +5,7 @@ pub mod build;
 pub mod frame;
 pub mod interfaces;
 pub mod lattice;
+pub mod size;
 
 pub use blocks::{BlockInfo, BlockSet, angular_velocity};
 pub use interfaces::{InterfaceSet, SpringSet};

@@ -418,8 +418,8 @@ impl Simulation {
                         break;
                     }
                     Err(e) => {
-                        status = RunStatus::NonFinite {
-                            message: format!("recording failed: {e}"),
+                        status = RunStatus::RecordingFailed {
+                            message: e.to_string(),
                         };
                         break;
                     }

@@ -373,6 +373,11 @@ pub enum RunStatus {
     NonFinite {
         message: String,
     },
+    /// The recording could not be written (disk full, I/O error); the message
+    /// names the file and the reason. What was committed before stays readable.
+    RecordingFailed {
+        message: String,
+    },
 }
 
 impl RunStatus {
@@ -381,6 +386,7 @@ impl RunStatus {
             RunStatus::Completed => "completed".into(),
             RunStatus::Interrupted { time } => format!("interrupted at t = {time:.4} s"),
             RunStatus::NonFinite { message } => format!("non-finite: {message}"),
+            RunStatus::RecordingFailed { message } => format!("recording failed: {message}"),
         }
     }
 }

@@ -104,6 +104,8 @@ pub const DEBRIS_MASS: &str = "summary/debris/mass_by_distance";
 pub const STATUS_COMPLETED: &str = "completed";
 pub const STATUS_INTERRUPTED: &str = "interrupted";
 pub const STATUS_NON_FINITE: &str = "non-finite";
+/// Written only where the summary still reaches the file after a write error.
+pub const STATUS_RECORDING_FAILED: &str = "recording-failed";
 
 /// Deflate level of the frame datasets. On float data after the shuffle filter,
 /// level 1 gave files within 1 % of level 4's size and wrote faster

@@ -6,6 +6,8 @@ pub mod frame;
 pub mod layout;
 pub mod reader;
 pub mod sink;
+pub mod target;
+mod write_error;
 pub mod writer;
 
 #[cfg(test)]
@@ -15,4 +17,5 @@ pub use control::LiveCommand;
 pub use frame::*;
 pub use reader::{Recording, RecordingError};
 pub use sink::{ChannelSink, FrameSink, LiveMessage, SinkError};
+pub use target::Overwrite;
 pub use writer::Recorder;

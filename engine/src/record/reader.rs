@@ -22,6 +22,13 @@ use super::{SpringKind, SpringRecord, StageTiming};
 pub enum RecordingError {
     #[error("{}: no such file", path.display())]
     NotFound { path: PathBuf },
+    #[error(
+        "{}: no such file yet: a run writing it keeps it as {} until it ends \
+         (open that to see what it holds so far)",
+        path.display(),
+        partial.display()
+    )]
+    Unfinished { path: PathBuf, partial: PathBuf },
     #[error("{}: {source}", path.display())]
     Io {
         path: PathBuf,
@@ -125,8 +132,19 @@ impl Recording {
     }
 
     fn open_mode(path: &Path, follow: bool) -> Result<Recording> {
+        // A run writes under the temporary name until it ends: follow that.
+        let partial = super::target::partial_path(path);
+        let path = if follow && !path.exists() && partial.exists() {
+            partial.as_path()
+        } else {
+            path
+        };
         let path_buf = path.to_path_buf();
         std::fs::metadata(path).map_err(|e| match e.kind() {
+            std::io::ErrorKind::NotFound if partial.exists() => RecordingError::Unfinished {
+                path: path_buf.clone(),
+                partial: partial.clone(),
+            },
             std::io::ErrorKind::NotFound => RecordingError::NotFound {
                 path: path_buf.clone(),
             },
@@ -670,6 +688,9 @@ impl Reader<'_> {
                 time: first(l::SUMMARY_INTERRUPTED_AT)?,
             },
             l::STATUS_NON_FINITE => RunStatus::NonFinite {
+                message: message.as_str().to_owned(),
+            },
+            l::STATUS_RECORDING_FAILED => RunStatus::RecordingFailed {
                 message: message.as_str().to_owned(),
             },
             other => return Err(self.malformed(format!("summary status \"{other}\""))),

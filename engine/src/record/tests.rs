@@ -251,7 +251,9 @@ fn recorder_dropped_without_finish_leaves_every_frame() {
     let path = dir.path().join("run.h5");
     drop(write_recording(&path, &header, 7));
 
-    let rec = Recording::open(&path).unwrap();
+    // Unfinished: it stays under its temporary name, the path asked for is free.
+    assert!(!path.exists());
+    let rec = Recording::open(&super::target::partial_path(&path)).unwrap();
     assert_eq!(rec.frame_count(), 7);
     assert_eq!(rec.frame(6).unwrap(), sample_frame(&header, 6));
     assert_eq!(rec.events().unwrap(), sample_events(3));
@@ -513,12 +515,117 @@ fn a_killed_writer_leaves_every_committed_frame() {
     child.child.kill().unwrap();
     child.child.wait().unwrap();
 
-    // The file still carries the "open for writing" flag; it opens all the same.
-    let rec = Recording::open(&path).unwrap();
+    // The file still carries the "open for writing" flag; it opens all the same,
+    // under its temporary name.
+    assert!(!path.exists());
+    let rec = Recording::open(&super::target::partial_path(&path)).unwrap();
     assert_eq!(rec.frame_count(), 4);
     for k in 0..4 {
         assert_eq!(rec.frame(k).unwrap(), sample_frame(&header, k));
     }
     assert_eq!(rec.events().unwrap(), sample_events(2));
     assert_eq!(rec.summary(), None);
+}
+
+// Safe outputs: temporary name, no silent overwrite, nothing deleted that the
+// recorder did not create.
+
+#[test]
+fn an_existing_recording_is_kept_until_the_new_one_is_complete() {
+    let dir = tempfile::tempdir().unwrap();
+    let header = sample_header(4, 2);
+    let path = finished_recording(dir.path(), &header, 5);
+    let before = std::fs::read(&path).unwrap();
+
+    let err = Recorder::create(&path, &header).err().expect("refused");
+    assert!(err.to_string().contains("already exists"), "{err}");
+    assert_eq!(std::fs::read(&path).unwrap(), before, "refusal touched it");
+
+    // Replacing: the old file stays whole while the new one is written and if
+    // the new one never finishes (a killed run).
+    let mut recorder = Recorder::create_with(&path, &header, Overwrite::Replace).unwrap();
+    for k in 0..2 {
+        recorder.frame(sample_frame(&header, k)).unwrap();
+    }
+    recorder.sync().unwrap();
+    assert_eq!(std::fs::read(&path).unwrap(), before);
+    drop(recorder);
+    assert_eq!(std::fs::read(&path).unwrap(), before);
+    let partial = super::target::partial_path(&path);
+    assert_eq!(Recording::open(&partial).unwrap().frame_count(), 2);
+
+    // A finished replacement takes the name; the leftover partial file goes.
+    let recorder = write_recording_with(&path, &header, 3, Overwrite::Replace);
+    Box::new(recorder).finish(&sample_summary()).unwrap();
+    let rec = Recording::open(&path).unwrap();
+    assert_eq!(rec.frame_count(), 3);
+    assert!(rec.summary().is_some());
+    assert!(!partial.exists());
+}
+
+#[test]
+fn two_recorders_on_one_path_cannot_both_succeed() {
+    let dir = tempfile::tempdir().unwrap();
+    let header = sample_header(3, 1);
+    let path = dir.path().join("run.h5");
+    let first = write_recording(&path, &header, 2);
+    let err = Recorder::create(&path, &header)
+        .err()
+        .expect("second refused");
+    assert!(err.to_string().contains("run.partial.h5"), "{err}");
+    Box::new(first).finish(&sample_summary()).unwrap();
+    assert!(Recorder::create(&path, &header).is_err());
+
+    // Two replacing runs: the one whose file was taken away says so.
+    let a = write_recording_with(&path, &header, 1, Overwrite::Replace);
+    let b = write_recording_with(&path, &header, 2, Overwrite::Replace);
+    let a_done = Box::new(a).finish(&sample_summary());
+    let b_done = Box::new(b).finish(&sample_summary());
+    assert!(
+        a_done.is_err(),
+        "the first run's file was discarded by the second"
+    );
+    b_done.unwrap();
+    assert_eq!(Recording::open(&path).unwrap().frame_count(), 2);
+}
+
+#[test]
+fn a_failed_create_deletes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let header = sample_header(2, 0);
+    // A device, even when replacing is allowed.
+    let err = Recorder::create_with(Path::new("/dev/null"), &header, Overwrite::Replace)
+        .err()
+        .expect("a device is no recording");
+    assert!(err.to_string().contains("not a regular file"), "{err}");
+    assert!(Path::new("/dev/null").exists());
+    // Something else in the way of the temporary file.
+    let path = dir.path().join("x.h5");
+    let blocker = super::target::partial_path(&path);
+    std::fs::create_dir(&blocker).unwrap();
+    std::fs::write(blocker.join("keep"), "mine").unwrap();
+    for overwrite in [Overwrite::Refuse, Overwrite::Replace] {
+        assert!(Recorder::create_with(&path, &header, overwrite).is_err());
+        assert_eq!(
+            std::fs::read_to_string(blocker.join("keep")).unwrap(),
+            "mine"
+        );
+    }
+    // A folder that does not exist: nothing is made or removed.
+    let nowhere = dir.path().join("no").join("x.h5");
+    let err = Recorder::create(&nowhere, &header).err().unwrap();
+    assert!(err.to_string().contains("x.partial.h5"), "{err}");
+}
+
+fn write_recording_with(
+    path: &Path,
+    header: &RecordingHeader,
+    frames: usize,
+    overwrite: Overwrite,
+) -> Recorder {
+    let mut recorder = Recorder::create_with(path, header, overwrite).unwrap();
+    for k in 0..frames {
+        recorder.frame(sample_frame(header, k)).unwrap();
+    }
+    recorder
 }

@@ -8,6 +8,10 @@
 //! flushes the frame data, then extends `frames/time` (the frame count a reader
 //! trusts), then flushes again. A frame committed survives the process being
 //! killed.
+//!
+//! The file is written under its temporary name ([`super::target`]) and moved
+//! onto the path asked for when the run's summary is in: a recording at its
+//! final name is always complete.
 
 use std::path::{Path, PathBuf};
 use std::thread::JoinHandle;
@@ -19,6 +23,7 @@ use hdf5::{Dataset, File, H5Type};
 use ndarray::ArrayViewD;
 
 use super::layout::{self, GrowingDatasets, MessageString, NameString};
+use super::target::{self, Overwrite};
 use super::{Event, Frame, FrameSink, RecordingHeader, RunStatus, RunSummary, SinkError};
 
 /// Longest time frames wait in the writer before they are committed while the
@@ -40,16 +45,37 @@ enum Command {
 /// path) still commits and closes everything sent so far.
 pub struct Recorder {
     path: PathBuf,
+    /// Where the file is written until it is complete.
+    partial: PathBuf,
+    overwrite: Overwrite,
     blocks: usize,
     springs: usize,
     tx: Option<Sender<Command>>,
     thread: Option<JoinHandle<Result<(), SinkError>>>,
+    /// Why the writer stopped, repeated to every later call.
+    failure: Option<(String, String)>,
+    /// The temporary file as created, so that `finish` never moves another
+    /// run's file that took its name.
+    identity: Option<target::FileIdentity>,
 }
 
 impl Recorder {
-    /// Creates (truncates) `path`, writes the header and the static model, lays out
-    /// every dataset the run will fill, starts SWMR writing and the writer thread.
+    /// Starts a recording to `path`, which must not exist yet: see
+    /// [`Recorder::create_with`].
     pub fn create(path: &Path, header: &RecordingHeader) -> Result<Recorder, SinkError> {
+        Self::create_with(path, header, Overwrite::Refuse)
+    }
+
+    /// Creates the recording under its temporary name beside `path`, writes the
+    /// header and the static model, lays out every dataset the run will fill,
+    /// starts SWMR writing and the writer thread. `finish` moves it onto `path`
+    /// (replacing an existing file only under [`Overwrite::Replace`]); a
+    /// recorder dropped without `finish` leaves it under the temporary name.
+    pub fn create_with(
+        path: &Path,
+        header: &RecordingHeader,
+        overwrite: Overwrite,
+    ) -> Result<Recorder, SinkError> {
         let error = |message: String| sink_error(path, message);
         if !hdf5::filters::deflate_available() {
             return Err(error(
@@ -66,11 +92,10 @@ impl Recorder {
                 model.initial_positions.len()
             )));
         }
-        let writer = FileWriter::create(path, header).map_err(|e| {
-            // Leave no half-made file behind.
-            let _ = std::fs::remove_file(path);
-            error(e.to_string())
-        })?;
+        target::prepare(path, overwrite).map_err(|e| target_error(path, e))?;
+        let partial = target::partial_path(path);
+        let writer = FileWriter::create(&partial, header)?;
+        let identity = target::identity(&partial);
         let blocks = model.blocks.len();
         let springs = model.springs.len();
         let frame_bytes = blocks * (3 * 8 + 4 * 8 + 3 * 8 + 4 + 1) + springs + 128;
@@ -82,15 +107,25 @@ impl Recorder {
             .map_err(|e| error(format!("cannot start the writer thread: {e}")))?;
         Ok(Recorder {
             path: path.to_path_buf(),
+            partial,
+            overwrite,
             blocks,
             springs,
             tx: Some(tx),
             thread: Some(thread),
+            failure: None,
+            identity,
         })
     }
 
+    /// The path asked for, where the recording is once finished.
     pub fn path(&self) -> &Path {
         &self.path
+    }
+
+    /// Where the recording is while it is written (and stays if unfinished).
+    pub fn partial_path(&self) -> &Path {
+        &self.partial
     }
 
     /// Waits until everything sent so far is committed: on disk and visible to
@@ -109,7 +144,13 @@ impl Recorder {
 
     fn send(&mut self, command: Command) -> Result<(), SinkError> {
         let Some(tx) = &self.tx else {
-            return Err(sink_error(&self.path, "the recording is closed".into()));
+            return Err(match &self.failure {
+                Some((path, message)) => SinkError::Recording {
+                    path: path.clone(),
+                    message: message.clone(),
+                },
+                None => sink_error(&self.path, "the recording is closed".into()),
+            });
         };
         if tx.send(command).is_ok() {
             return Ok(());
@@ -124,11 +165,16 @@ impl Recorder {
     /// Closes the queue and waits until the writer has committed and closed the file.
     fn join_writer(&mut self) -> Result<(), SinkError> {
         self.tx = None;
-        match self.thread.take().map(JoinHandle::join) {
+        let result = match self.thread.take().map(JoinHandle::join) {
             None | Some(Ok(Ok(()))) => Ok(()),
             Some(Ok(Err(e))) => Err(e),
             Some(Err(_)) => Err(sink_error(&self.path, "the writer thread panicked".into())),
+        };
+        if let Err(SinkError::Recording { path, message }) = &result {
+            self.failure
+                .get_or_insert_with(|| (path.clone(), message.clone()));
         }
+        result
     }
 
     fn check_frame(&self, frame: &Frame) -> Result<(), SinkError> {
@@ -180,7 +226,26 @@ impl FrameSink for Recorder {
 
     fn finish(mut self: Box<Self>, summary: &RunSummary) -> Result<(), SinkError> {
         self.send(Command::Finish(Box::new(summary.clone())))?;
-        self.join_writer()
+        self.join_writer()?;
+        if target::identity(&self.partial) != self.identity {
+            return Err(sink_error(
+                &self.path,
+                format!(
+                    "{} was discarded or replaced by another run writing the same path \
+                     (with --force) while this one ran; this run's recording is lost",
+                    self.partial.display()
+                ),
+            ));
+        }
+        target::commit(&self.partial, &self.path, self.overwrite).map_err(|e| {
+            sink_error(
+                &self.path,
+                format!(
+                    "the recording is complete in {} but was not moved into place: {e}",
+                    self.partial.display()
+                ),
+            )
+        })
     }
 }
 
@@ -188,6 +253,13 @@ impl Drop for Recorder {
     fn drop(&mut self) {
         // Errors cannot be reported from here; what was sent is committed if it can be.
         let _ = self.join_writer();
+    }
+}
+
+fn target_error(path: &Path, e: target::TargetError) -> SinkError {
+    SinkError::Recording {
+        path: path.display().to_string(),
+        message: e.to_string(),
     }
 }
 
@@ -213,13 +285,28 @@ struct FileWriter {
 }
 
 impl FileWriter {
-    fn create(path: &Path, header: &RecordingHeader) -> hdf5::Result<FileWriter> {
+    /// Creates `path`, which must not exist: a file already there is never
+    /// touched. Once created, a failure to lay it out removes it again.
+    fn create(path: &Path, header: &RecordingHeader) -> Result<FileWriter, SinkError> {
         let file = File::with_options()
             .with_fapl(|p| p.libver_bounds(LibraryVersion::V110, LibraryVersion::V110))
-            .create(path)?;
-        let sets = layout::create_layout(&file, header)?;
-        file.flush()?;
-        file.start_swmr()?;
+            .create_excl(path)
+            .map_err(|e| sink_error(path, super::write_error::describe(&e)))?;
+        let laid_out = layout::create_layout(&file, header).and_then(|sets| {
+            file.flush()?;
+            file.start_swmr()?;
+            Ok(sets)
+        });
+        let sets = match laid_out {
+            Ok(sets) => sets,
+            Err(e) => {
+                let message = super::write_error::describe(&e);
+                drop(file);
+                // This call created the file: leave no half-made one behind.
+                let _ = std::fs::remove_file(path);
+                return Err(sink_error(path, message));
+            }
+        };
         Ok(FileWriter {
             path: path.to_path_buf(),
             file,
@@ -267,7 +354,7 @@ impl FileWriter {
     }
 
     fn error(&self, e: hdf5::Error) -> SinkError {
-        sink_error(&self.path, e.to_string())
+        sink_error(&self.path, super::write_error::describe(&e))
     }
 
     fn append_frame(&mut self, f: &Frame) -> hdf5::Result<()> {
@@ -343,6 +430,9 @@ impl FileWriter {
             RunStatus::NonFinite { message } => {
                 (layout::STATUS_NON_FINITE, message.as_str(), f64::NAN)
             }
+            RunStatus::RecordingFailed { message } => {
+                (layout::STATUS_RECORDING_FAILED, message.as_str(), f64::NAN)
+            }
         };
         let message: MessageString = layout::fixed_string(message);
         put_rows(&s.message, 0, &[1], &[message])?;
@@ -399,7 +489,9 @@ impl FileWriter {
             path, file, sets, ..
         } = self;
         drop(sets);
-        let closed = file.close().map_err(|e| sink_error(&path, e.to_string()));
+        let closed = file
+            .close()
+            .map_err(|e| sink_error(&path, super::write_error::describe(&e)));
         committed.and(closed)
     }
 }
