@@ -45,7 +45,11 @@ fn outputs_are_never_written_over_inputs_or_earlier_runs_without_force() {
         let out = cmd.output().unwrap();
         assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
         assert!(stderr(&out).contains("input"), "{}", stderr(&out));
-        assert_eq!(std::fs::read(&scene).unwrap(), before, "the scene was touched");
+        assert_eq!(
+            std::fs::read(&scene).unwrap(),
+            before,
+            "the scene was touched"
+        );
     }
     // An existing recording is kept; --force replaces it with a complete one.
     let rec = dir.path().join("run.h5");
@@ -125,7 +129,12 @@ fn every_stop_signal_ends_with_a_complete_recording_and_its_exit_status() {
             .unwrap();
         assert!(sent.success());
         let res = child.wait_with_output().unwrap();
-        assert_eq!(res.status.code(), Some(code), "SIG{signal}: {}", stderr(&res));
+        assert_eq!(
+            res.status.code(),
+            Some(code),
+            "SIG{signal}: {}",
+            stderr(&res)
+        );
         let rec = Recording::open(&out).unwrap();
         assert!(
             matches!(
@@ -216,7 +225,10 @@ fn a_full_disk_is_reported_as_such_and_what_was_written_stays_readable() {
     assert!(err.contains("no space left on device"), "{err}");
     assert!(err.contains("run.partial.h5"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
-    assert!(readable.unwrap() > 0, "frames committed before the disk filled");
+    assert!(
+        readable.unwrap() > 0,
+        "frames committed before the disk filled"
+    );
 }
 
 #[test]
@@ -242,7 +254,11 @@ fn render_validates_before_touching_outputs_and_bounds_series() {
             .unwrap();
         assert_eq!(res.status.code(), Some(1), "{args:?}: {}", stderr(&res));
         assert!(!stderr(&res).contains("panicked"), "{}", stderr(&res));
-        assert_eq!(std::fs::read_to_string(&keep).unwrap(), "precious", "{args:?}");
+        assert_eq!(
+            std::fs::read_to_string(&keep).unwrap(),
+            "precious",
+            "{args:?}"
+        );
     }
     let res = rubble()
         .arg("render")
@@ -278,7 +294,10 @@ fn a_model_too_large_is_refused_with_its_memory_before_generation() {
             "bays_x_m = [6.0]",
             &format!("bays_x_m = {:?}\nbays_y_m = {:?}", [6.0; 20], [6.0; 20]),
         )
-        .replace("storeys_m = [3.6]", &format!("storeys_m = {:?}", [3.6; 200]));
+        .replace(
+            "storeys_m = [3.6]",
+            &format!("storeys_m = {:?}", [3.6; 200]),
+        );
     let scene = dir.path().join("tower.toml");
     std::fs::write(&scene, text).unwrap();
     let res = rubble()
@@ -290,6 +309,9 @@ fn a_model_too_large_is_refused_with_its_memory_before_generation() {
         .unwrap();
     let err = stderr(&res);
     assert_eq!(res.status.code(), Some(1), "{err}");
-    assert!(err.contains("GB of memory") && err.contains("blocks"), "{err}");
+    assert!(
+        err.contains("GB of memory") && err.contains("blocks"),
+        "{err}"
+    );
     assert!(!dir.path().join("tower.h5").exists());
 }

@@ -1,6 +1,7 @@
 //! What a run produces, independent of where it goes: frames, events, the static
 //! model description, and the summary. The HDF5 recorder and reader live here too.
 
+mod checks;
 pub mod control;
 pub mod frame;
 pub mod layout;

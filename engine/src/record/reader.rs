@@ -180,6 +180,7 @@ impl Recording {
         let format_version = r.check_format()?;
         let created_by = r.string_attr(l::ATTR_CREATED_BY)?;
         let header = r.header()?;
+        super::checks::model(&header.model).map_err(|what| r.malformed(what))?;
         let sets = r.growing(&header.model)?;
         let mut recording = Recording {
             path: path_buf,
@@ -273,7 +274,7 @@ impl Recording {
         let energies: [f64; 8] = energies.try_into().map_err(|_| malformed("energies"))?;
         let [broken_springs, separations, contacts]: [u32; 3] =
             counters.try_into().map_err(|_| malformed("counters"))?;
-        Ok(Frame {
+        let frame = Frame {
             time: self.times[index],
             positions: triples(self.row(&s.positions, index)?),
             orientations: quads(self.row(&s.orientations, index)?),
@@ -287,7 +288,9 @@ impl Recording {
                 separations,
                 contacts,
             },
-        })
+        };
+        super::checks::frame(&frame, index).map_err(|what| self.malformed(what))?;
+        Ok(frame)
     }
 
     /// Energies of every frame, in frame order (for plots).

@@ -629,3 +629,68 @@ fn write_recording_with(
     }
     recorder
 }
+
+/// A finished recording with one dataset overwritten by `break_it`.
+fn broken_recording(dir: &Path, break_it: impl FnOnce(&hdf5::File)) -> PathBuf {
+    let header = sample_header(4, 2);
+    let path = finished_recording(dir, &header, 3);
+    let file = hdf5::File::open_rw(&path).unwrap();
+    break_it(&file);
+    file.close().unwrap();
+    path
+}
+
+#[test]
+fn broken_recordings_are_refused_naming_the_dataset() {
+    type Breaker = Box<dyn FnOnce(&hdf5::File)>;
+    let cases: Vec<(&str, Breaker)> = vec![
+        (
+            layout::BLOCK_HALF_EXTENTS,
+            Box::new(|f| {
+                let ds = f.dataset(layout::BLOCK_HALF_EXTENTS).unwrap();
+                let mut v: ndarray::Array2<f64> = ds.read_2d().unwrap();
+                v[[1, 0]] = -0.5;
+                ds.write(&v).unwrap();
+            }),
+        ),
+        (
+            layout::BLOCK_HALF_EXTENTS,
+            Box::new(|f| {
+                let ds = f.dataset(layout::BLOCK_HALF_EXTENTS).unwrap();
+                let mut v: ndarray::Array2<f64> = ds.read_2d().unwrap();
+                v[[2, 2]] = f64::NAN;
+                ds.write(&v).unwrap();
+            }),
+        ),
+        (
+            layout::INTERFACE_BLOCK_A,
+            Box::new(|f| {
+                let ds = f.dataset(layout::INTERFACE_BLOCK_A).unwrap();
+                let mut v: ndarray::Array1<u32> = ds.read_1d().unwrap();
+                v[0] = 999;
+                ds.write(&v).unwrap();
+            }),
+        ),
+    ];
+    for (name, break_it) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let path = broken_recording(dir.path(), break_it);
+        let err = Recording::open(&path).err().expect("refused").to_string();
+        assert!(err.contains(name), "{name}: {err}");
+    }
+    // Non-finite frame data: the recording opens, the frame read is refused.
+    let dir = tempfile::tempdir().unwrap();
+    let path = broken_recording(dir.path(), |f| {
+        let ds = f.dataset(layout::FRAME_POSITIONS).unwrap();
+        let mut v = ds.read::<f64, ndarray::Ix3>().unwrap();
+        v[[1, 2, 0]] = f64::NAN;
+        ds.write(&v).unwrap();
+    });
+    let rec = Recording::open(&path).unwrap();
+    assert!(rec.frame(0).is_ok());
+    let err = rec.frame(1).unwrap_err().to_string();
+    assert!(
+        err.contains(layout::FRAME_POSITIONS) && err.contains("frame 1") && err.contains("block 2"),
+        "{err}"
+    );
+}
