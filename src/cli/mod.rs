@@ -11,9 +11,12 @@ mod export;
 mod inspect;
 mod intensity;
 mod outcome;
+pub mod out;
+mod outputs;
 mod plot;
 mod render;
 pub mod run;
+mod signals;
 pub mod study;
 mod view;
 

@@ -1,6 +1,7 @@
 //! What a run produces, independent of where it goes: frames, events, the static
 //! model description, and the summary. The HDF5 recorder and reader live here too.
 
+mod checks;
 pub mod control;
 pub mod frame;
 pub mod ground_motion;
@@ -8,6 +9,8 @@ pub mod layout;
 pub mod reader;
 pub mod response;
 pub mod sink;
+pub mod target;
+mod write_error;
 pub mod writer;
 
 #[cfg(test)]
@@ -19,4 +22,5 @@ pub use ground_motion::{AppliedComponent, AppliedGroundMotion};
 pub use reader::{Recording, RecordingError};
 pub use response::{ResponseHistory, ResponseSample};
 pub use sink::{ChannelSink, FrameSink, LiveMessage, SinkError};
+pub use target::Overwrite;
 pub use writer::Recorder;

@@ -22,6 +22,13 @@ use super::{SpringKind, SpringRecord, StageTiming};
 pub enum RecordingError {
     #[error("{}: no such file", path.display())]
     NotFound { path: PathBuf },
+    #[error(
+        "{}: no such file yet: a run writing it keeps it as {} until it ends \
+         (open that to see what it holds so far)",
+        path.display(),
+        partial.display()
+    )]
+    Unfinished { path: PathBuf, partial: PathBuf },
     #[error("{}: {source}", path.display())]
     Io {
         path: PathBuf,
@@ -127,8 +134,19 @@ impl Recording {
     }
 
     fn open_mode(path: &Path, follow: bool) -> Result<Recording> {
+        // A run writes under the temporary name until it ends: follow that.
+        let partial = super::target::partial_path(path);
+        let path = if follow && !path.exists() && partial.exists() {
+            partial.as_path()
+        } else {
+            path
+        };
         let path_buf = path.to_path_buf();
         std::fs::metadata(path).map_err(|e| match e.kind() {
+            std::io::ErrorKind::NotFound if partial.exists() => RecordingError::Unfinished {
+                path: path_buf.clone(),
+                partial: partial.clone(),
+            },
             std::io::ErrorKind::NotFound => RecordingError::NotFound {
                 path: path_buf.clone(),
             },
@@ -164,6 +182,7 @@ impl Recording {
         let format_version = r.check_format()?;
         let created_by = r.string_attr(l::ATTR_CREATED_BY)?;
         let header = r.header()?;
+        super::checks::model(&header.model).map_err(|what| r.malformed(what))?;
         let sets = r.growing(&header.model)?;
         let mut recording = Recording {
             path: path_buf,
@@ -258,7 +277,7 @@ impl Recording {
         let energies: [f64; 8] = energies.try_into().map_err(|_| malformed("energies"))?;
         let [broken_springs, separations, contacts]: [u32; 3] =
             counters.try_into().map_err(|_| malformed("counters"))?;
-        Ok(Frame {
+        let frame = Frame {
             time: self.times[index],
             positions: triples(self.row(&s.positions, index)?),
             orientations: quads(self.row(&s.orientations, index)?),
@@ -276,7 +295,9 @@ impl Recording {
                 Some(ds) => self.row::<f64>(ds, index)?.first().copied().unwrap_or(0.0),
                 None => 0.0,
             },
-        })
+        };
+        super::checks::frame(&frame, index).map_err(|what| self.malformed(what))?;
+        Ok(frame)
     }
 
     /// Response histories of every frame (drift, base reactions, ground
@@ -699,6 +720,9 @@ impl Reader<'_> {
                 time: first(l::SUMMARY_INTERRUPTED_AT)?,
             },
             l::STATUS_NON_FINITE => RunStatus::NonFinite {
+                message: message.as_str().to_owned(),
+            },
+            l::STATUS_RECORDING_FAILED => RunStatus::RecordingFailed {
                 message: message.as_str().to_owned(),
             },
             other => return Err(self.malformed(format!("summary status \"{other}\""))),
