@@ -20,6 +20,20 @@ fn bundled(name: &str) -> Simulation {
     Simulation::new(&scene, Model::from_scene(&scene)).unwrap()
 }
 
+/// The bundled scenes checked, as built at t = 0 (before any removal event).
+/// `frame-10storey-elcentro.toml` (10 560 coordinates) is left out: its power
+/// iteration alone takes about 19 s in the test profile.
+const BUNDLED: [&str; 8] = [
+    "column.toml",
+    "portal-frame.toml",
+    "frame-3storey-bcj.toml",
+    "frame-3storey-slab.toml",
+    "frame-3storey-column-removal.toml",
+    "frame-3storey-elcentro.toml",
+    "shaking-table-3storey.toml",
+    "demolition-6storey.toml",
+];
+
 /// A plane frame with `storeys`, `bays` and `n` blocks per member.
 fn frame(storeys: usize, bays: usize, n: u32, col: u32, beam_h: u32) -> Simulation {
     let materials = MATERIALS
@@ -63,7 +77,7 @@ fn steps(sim: &Simulation) -> (f64, f64) {
     let estimate = sim.estimate().critical;
     let k = Stiffness::of(&sim.world);
     let lambda = k.largest_eigenvalue(1e-10, 200_000);
-    if k.dimension() <= 400 {
+    if k.dimension() <= 800 {
         let exact = k.dense().symmetric_eigen().eigenvalues.max();
         assert!(
             (lambda - exact).abs() <= 1e-4 * exact,
@@ -79,10 +93,10 @@ fn the_per_block_bound_is_never_above_the_true_critical_step() {
         "| model | blocks | estimate [s] | true critical step [s] | estimate / true |".to_string(),
         "|---|---|---|---|---|".to_string(),
     ];
-    let mut cases: Vec<(String, Simulation)> = vec![
-        ("column.toml".into(), bundled("column.toml")),
-        ("portal-frame.toml".into(), bundled("portal-frame.toml")),
-    ];
+    let mut cases: Vec<(String, Simulation)> = BUNDLED
+        .iter()
+        .map(|name| (name.to_string(), bundled(name)))
+        .collect();
     for (s, b, n) in [(1, 1, 2), (2, 1, 4), (3, 2, 4), (1, 1, 16)] {
         cases.push((
             format!("{s}-storey {b}-bay frame, {n} blocks/member"),
