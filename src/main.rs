@@ -1,5 +1,9 @@
 //! `rubble`: collapse simulation of reinforced-concrete frames.
 
+// The command's doc comments are also its `--help` text, which is plain text:
+// units in brackets ("[s]") and placeholders ("<scene>") are meant literally.
+#![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
+
 // Every `print!`/`println!` below goes through `cli::out`, which stops printing
 // instead of panicking when stdout is closed or full.
 macro_rules! println {
@@ -22,7 +26,19 @@ mod cli;
 use clap::Parser;
 
 fn main() -> std::process::ExitCode {
-    let args = cli::Cli::parse();
+    // Bad arguments exit with 1 like every other refusal (clap's own 2 is the
+    // status of a non-finite run); help and version still exit 0.
+    let args = match cli::Cli::try_parse() {
+        Ok(args) => args,
+        Err(err) => {
+            let _ = err.print();
+            return if err.use_stderr() {
+                std::process::ExitCode::FAILURE
+            } else {
+                std::process::ExitCode::SUCCESS
+            };
+        }
+    };
     let code = match cli::dispatch(args) {
         Ok(code) => code,
         Err(err) => {

@@ -90,8 +90,11 @@ fn frame(k: usize) -> Frame {
     }
 }
 
-fn write(path: &Path, frames: usize, summary: Option<&RunSummary>) {
+/// Writes a recording to `path`; without a summary the run "crashed" and its
+/// frames stay in the temporary file, whose path is returned.
+fn write(path: &Path, frames: usize, summary: Option<&RunSummary>) -> std::path::PathBuf {
     let mut recorder = Recorder::create(path, &header()).unwrap();
+    let partial = recorder.partial_path().to_path_buf();
     for k in 0..frames {
         recorder.frame(frame(k)).unwrap();
     }
@@ -109,8 +112,14 @@ fn write(path: &Path, frames: usize, summary: Option<&RunSummary>) {
         ])
         .unwrap();
     match summary {
-        Some(summary) => Box::new(recorder).finish(summary).unwrap(),
-        None => drop(recorder),
+        Some(summary) => {
+            Box::new(recorder).finish(summary).unwrap();
+            path.to_path_buf()
+        }
+        None => {
+            drop(recorder);
+            partial
+        }
     }
 }
 
@@ -187,8 +196,8 @@ fn inspect_prints_model_frames_events_and_summary() {
 fn inspect_reports_an_unfinished_run() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("crashed.h5");
-    write(&path, 2, None);
-    let output = inspect(&path);
+    let left = write(&path, 2, None);
+    let output = inspect(&left);
     let text = String::from_utf8_lossy(&output.stdout);
     assert!(output.status.success());
     assert!(text.contains("frames           2"), "{text}");

@@ -61,9 +61,9 @@ pub struct Throughput {
     pub springs: usize,
     pub steps: u64,
     pub time_step: f64,
-    /// Wall time of the whole step loop [s].
+    /// Wall time of the whole step loop \[s\].
     pub wall: f64,
-    /// Wall time in the bond stage alone [s].
+    /// Wall time in the bond stage alone \[s\].
     pub bond_wall: f64,
 }
 

@@ -57,8 +57,12 @@ fn mean_fall_acceleration(alpha: f64) -> f64 {
         m += w.blocks.mass[i];
         dz += w.blocks.mass[i] * (w.reference_position[i].z - w.blocks.position[i].z);
     }
+    // The run ends at the step nearest its end time (the step is never cut).
     let t = w.time;
-    assert!((t - 0.4).abs() < 1e-9, "ran to {t}");
+    assert!(
+        (t - 0.4).abs() <= 0.5 * sim.time_step() + 1e-12,
+        "ran to {t}"
+    );
     2.0 * (dz / m) / (t * t)
 }
 

@@ -96,10 +96,12 @@ pub fn write_atomically<T>(
 ) -> anyhow::Result<T> {
     target::prepare(target, overwrite)?;
     let partial = target::partial_path(target);
-    let written = write(&partial).and_then(|value| {
-        target::commit(&partial, target, overwrite)?;
-        Ok(value)
-    });
+    let written = write(&partial)
+        .and_then(|value| {
+            target::commit(&partial, target, overwrite)?;
+            Ok(value)
+        })
+        .with_context(|| format!("writing {}", target.display()));
     if written.is_err() && partial.is_file() {
         // `prepare` left no such file: this write made it.
         let _ = std::fs::remove_file(&partial);
@@ -119,15 +121,17 @@ pub fn series_length(
     if !(every.is_finite() && every > 0.0) {
         bail!("--every {every}: the interval must be a positive number of seconds");
     }
-    // In floating point: a tiny interval must not overflow the count.
-    let pictures = ((range.1 - range.0) / every + 1e-9).floor() + 2.0;
-    if pictures > frames as f64 + 1.0 {
+    // In floating point first: a tiny interval must not overflow the count
+    // (at most one picture more than the whole steps: the end of the range).
+    let bound = ((range.1 - range.0) / every + 1e-9).floor() + 2.0;
+    if bound > frames as f64 + 1.0 {
         bail!(
-            "--every {every} s would draw {pictures:.0} pictures, but the recording holds \
+            "--every {every} s would draw {bound:.0} pictures, but the recording holds \
              {frames} frames (one every {interval} s): use --every {interval} or more"
         );
     }
-    Ok(pictures as usize)
+    // Then exactly the instants the series draws.
+    Ok(viewer::offscreen::series_times(range, every)?.len())
 }
 
 /// Renders a series into a temporary folder `DIR/series.partial` and moves

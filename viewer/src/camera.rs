@@ -94,7 +94,7 @@ impl std::str::FromStr for CameraSpec {
 /// Just short of straight down, so the up vector stays defined.
 const MAX_PITCH: f32 = 1.5697;
 
-/// Axis-aligned bounds of the model [m].
+/// Axis-aligned bounds of the model \[m\].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bounds {
     pub min: Vec3,
@@ -133,12 +133,12 @@ impl Bounds {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
     pub target: Vec3,
-    /// Angle of the eye around z from +x [rad].
+    /// Angle of the eye around z from +x \[rad\].
     pub yaw: f32,
-    /// Elevation of the eye above the target's horizontal plane [rad].
+    /// Elevation of the eye above the target's horizontal plane \[rad\].
     pub pitch: f32,
     pub distance: f32,
-    /// Vertical field of view [rad]; in orthographic mode it sets the visible
+    /// Vertical field of view \[rad\]; in orthographic mode it sets the visible
     /// height, 2 · distance · tan(fov_y / 2), so switching keeps the framing.
     pub fov_y: f32,
     /// Parallel projection: sizes do not shrink with depth (front, side and top

@@ -406,7 +406,7 @@ mod tests {
     }
 }
 
-/// Figures of [`bench`].
+/// Figures of [`bench()`].
 #[derive(Clone, Debug)]
 pub struct BenchReport {
     pub adapter: String,
@@ -414,7 +414,7 @@ pub struct BenchReport {
     pub width: u32,
     pub height: u32,
     pub frames: usize,
-    /// Mean wall time per frame, draw and read-back included [s].
+    /// Mean wall time per frame, draw and read-back included \[s\].
     pub seconds_per_frame: f64,
 }
 

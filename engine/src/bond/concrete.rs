@@ -16,13 +16,13 @@ use crate::record::SpringState;
 pub struct ConcreteLaw {
     /// Initial stiffness `K_co = E_c A_c / l_r` [N/m].
     pub k0: f64,
-    /// Cracking deformation `d_ct = ε_to l_r` [m]; `p_ct = K_co d_ct` (eq 7).
+    /// Cracking deformation `d_ct = ε_to l_r` \[m\]; `p_ct = K_co d_ct` (eq 7).
     pub d_ct: f64,
-    /// Deformation at peak compression `d_cy` [m] (eq 4, eq 6 for the core).
+    /// Deformation at peak compression `d_cy` \[m\] (eq 4, eq 6 for the core).
     pub d_cy: f64,
-    /// Ultimate compression deformation `d_cu` [m]: crushed beyond it.
+    /// Ultimate compression deformation `d_cu` \[m\]: crushed beyond it.
     pub d_cu: f64,
-    /// Peak compressive force `p_cy = f_c A_c` [N] (eq 4, eq 7 for the core).
+    /// Peak compressive force `p_cy = f_c A_c` \[N\] (eq 4, eq 7 for the core).
     pub p_cy: f64,
     /// Popovics exponent `n = K_co / (K_co − p_cy/d_cy)`, > 1.
     pub n: f64,
@@ -34,13 +34,13 @@ pub struct ConcreteLaw {
 /// costs no division and no power.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ConcreteHistory {
-    /// Largest compression deformation reached, `d_cmax` (positive) [m].
+    /// Largest compression deformation reached, `d_cmax` (positive) \[m\].
     pub d_cmax: f64,
-    /// Compressive force on the envelope at `d_cmax` [N] (positive).
+    /// Compressive force on the envelope at `d_cmax` \[N\] (positive).
     pub p_cmax: f64,
     /// Unloading stiffness `K_ced` at `d_cmax` (eq 5) [N/m]; 0 before any compression.
     pub k_unload: f64,
-    /// Compression deformation where the unloading line reaches zero force [m].
+    /// Compression deformation where the unloading line reaches zero force \[m\].
     pub closing: f64,
 }
 
@@ -49,8 +49,8 @@ pub struct ConcreteHistory {
 pub const RESIDUAL_AT_CRUSHING: f64 = 0.2;
 
 impl ConcreteLaw {
-    /// Builds the law of a lattice of area `area` [m²] on an interface with
-    /// representative length `l_r` [m] (eq 1). `confinement` is `ρ_sv` of eq 8 for
+    /// Builds the law of a lattice of area `area` \[m²\] on an interface with
+    /// representative length `l_r` \[m\] (eq 1). `confinement` is `ρ_sv` of eq 8 for
     /// core lattices and `None` for the shell.
     pub fn new(
         material: &crate::scene::ConcreteMaterial,

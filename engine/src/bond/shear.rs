@@ -7,13 +7,13 @@
 pub struct ShearLaw {
     /// Elastic shear stiffness `κ G A / l_r` (concrete) or `G_s A_s / l_r` [N/m].
     pub k: f64,
-    /// Cohesive (or dowel) capacity [N].
+    /// Cohesive (or dowel) capacity \[N\].
     pub cohesion: f64,
     /// Friction coefficient on the normal compression (0 for dowels).
     pub friction: f64,
 }
 
-/// Accumulated slip in the interface plane [m].
+/// Accumulated slip in the interface plane \[m\].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ShearHistory {
     pub slip: [f64; 2],

@@ -7,21 +7,21 @@ use crate::record::SpringState;
 pub struct SteelLaw {
     /// Elastic stiffness `E_s A_s / l_r` [N/m].
     pub k0: f64,
-    /// Yield force `f_y A_s` [N].
+    /// Yield force `f_y A_s` \[N\].
     pub p_y: f64,
     /// Kinematic hardening modulus of the force–deformation curve [N/m], chosen
     /// so the post-yield tangent is `b K` for hardening ratio `b`.
     pub h: f64,
-    /// Fracture deformation `ε_su l_r` [m] (tension).
+    /// Fracture deformation `ε_su l_r` \[m\] (tension).
     pub d_su: f64,
 }
 
 /// Plastic state of a bar.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SteelHistory {
-    /// Plastic deformation [m].
+    /// Plastic deformation \[m\].
     pub d_p: f64,
-    /// Back force (centre of the elastic range) [N].
+    /// Back force (centre of the elastic range) \[N\].
     pub back: f64,
 }
 

@@ -63,7 +63,7 @@ pub fn step(
     contacts(blocks);
 }
 
-/// Kinetic energy, translational and rotational [J].
+/// Kinetic energy, translational and rotational \[J\].
 pub fn kinetic_energy(blocks: &BlockSet) -> f64 {
     (0..blocks.len())
         .filter(|&i| !blocks.kinematic[i])
@@ -74,7 +74,7 @@ pub fn kinetic_energy(blocks: &BlockSet) -> f64 {
         .sum()
 }
 
-/// Gravitational potential energy relative to z = 0 [J].
+/// Gravitational potential energy relative to z = 0 \[J\].
 pub fn potential_energy(blocks: &BlockSet, gravity: &Vector3<f64>) -> f64 {
     (0..blocks.len())
         .filter(|&i| !blocks.kinematic[i])

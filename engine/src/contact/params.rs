@@ -63,14 +63,14 @@ pub struct ContactParams {
     /// restitution is 0, so blocks at rest do not bounce and debris piles settle
     /// (default 0.25 m/s: bounces lower than about 1 mm are not followed).
     pub resting_speed: f64,
-    /// Contacts are kept while the gap is below this distance [m] plus the distance
+    /// Contacts are kept while the gap is below this distance \[m\] plus the distance
     /// the pair can close in one step (speculative contacts; default 2 mm).
     pub margin: f64,
-    /// Candidate pairs are found with boxes grown by this much [m] and reused until
+    /// Candidate pairs are found with boxes grown by this much \[m\] and reused until
     /// some block has moved (or can move in a step) farther (Verlet list; default
     /// 20 mm: an intact frame never rebuilds it, falling debris every few dozen steps).
     pub skin: f64,
-    /// Penetration [m] left uncorrected, so resting contacts persist (default 0.1 mm).
+    /// Penetration \[m\] left uncorrected, so resting contacts persist (default 0.1 mm).
     pub slop: f64,
     /// Fraction of the remaining penetration removed per step by the position
     /// correction of resting contacts (split impulse; default 0.8).
@@ -100,7 +100,7 @@ pub struct ContactParams {
     /// Speed [m/s] (of the centre, and of the corners through the spin) below which
     /// a block counts as still (default 0.01 m/s); five times it wakes a sleeper.
     pub sleep_speed: f64,
-    /// Time [s] all blocks of an island must stay still before it sleeps (default 0.3 s).
+    /// Time \[s\] all blocks of an island must stay still before it sleeps (default 0.3 s).
     pub sleep_time: f64,
 }
 

@@ -48,7 +48,7 @@ pub struct ContactStats {
     pub cap_hits: u32,
     /// Most sweeps any island needed.
     pub max_sweeps: u32,
-    /// Deepest penetration found before correction [m].
+    /// Deepest penetration found before correction \[m\].
     pub max_penetration: f64,
     /// Steps in which contact detection ran, through the broad phase or its
     /// Verlet list (zero while nothing is free).
@@ -109,7 +109,7 @@ impl WarmCache {
     }
 }
 
-/// Wall time spent in each phase of [`ContactSolver::step`] so far [s]: bounds and
+/// Wall time spent in each phase of [`ContactSolver::step`] so far \[s\]: bounds and
 /// broad phase, narrow phase, islands, constraint set-up, solve, write-back.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PhaseTimes {

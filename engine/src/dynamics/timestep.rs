@@ -14,7 +14,7 @@ use crate::pipeline::world::World;
 /// Estimate of the stable step and the block that limits it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepEstimate {
-    /// Critical step at safety factor 1 [s]; infinite with no springs.
+    /// Critical step at safety factor 1 \[s\]; infinite with no springs.
     pub critical: f64,
     pub limiting_block: Option<usize>,
 }
@@ -84,7 +84,7 @@ fn block_omega2(w: &World, blk: usize) -> f64 {
 
 use std::ops::AddAssign;
 
-/// Critical step over all dynamic blocks, for dashpot coefficient `beta` [s].
+/// Critical step over all dynamic blocks, for dashpot coefficient `beta` \[s\].
 pub fn estimate(w: &World, beta: f64) -> StepEstimate {
     let mut best = StepEstimate {
         critical: f64::INFINITY,

@@ -322,12 +322,12 @@ impl GroundMotion {
         self.eval(t, |x| x.1)
     }
 
-    /// Ground displacement from its place at t = 0, at time `t` [m].
+    /// Ground displacement from its place at t = 0, at time `t` \[m\].
     pub fn displacement(&self, t: f64) -> Vector3<f64> {
         self.eval(t, |x| x.2)
     }
 
-    /// End of the longest component [s].
+    /// End of the longest component \[s\].
     pub fn duration(&self) -> f64 {
         self.components
             .iter()

@@ -21,16 +21,16 @@ pub const STANDARD_GRAVITY: f64 = 9.80665;
 /// Checked before anything is allocated from a header's NPTS.
 pub const MAX_SAMPLES: usize = 1_000_000;
 
-/// Largest record file read [bytes]: 256 MiB, ten times what the most samples
+/// Largest record file read \[bytes\]: 256 MiB, ten times what the most samples
 /// take as text.
 pub const MAX_FILE_BYTES: u64 = 256 << 20;
 
-/// Plausible time step of a record [s]: 1 µs to 1 s.
+/// Plausible time step of a record \[s\]: 1 µs to 1 s.
 pub const MIN_DT: f64 = 1e-6;
 pub const MAX_DT: f64 = 1.0;
 
 /// Peak ground acceleration above which a record or a scaled motion needs
-/// `allow_implausible_pga = true` [g]: the strongest accelerations ever recorded
+/// `allow_implausible_pga = true` \[g\]: the strongest accelerations ever recorded
 /// are under 5 g, and a record above it is nearly always one in m/s² or cm/s²
 /// read as g.
 pub const MAX_PLAUSIBLE_PGA_G: f64 = 5.0;
@@ -112,7 +112,7 @@ impl RecordFormat {
 pub struct AccelerationRecord {
     /// Where it came from, for messages.
     pub source: PathBuf,
-    /// Time step [s].
+    /// Time step \[s\].
     pub dt: f64,
     /// Accelerations [m/s²].
     pub values: Vec<f64>,
@@ -127,7 +127,7 @@ pub struct RecordInput {
     /// Unit of the values; required unless the file states it (an `.AT2`
     /// header), and then it must agree.
     pub unit: Option<AccelerationUnit>,
-    /// Time step [s] of a file of values; a check where the file has its own.
+    /// Time step \[s\] of a file of values; a check where the file has its own.
     pub dt: Option<f64>,
     /// A file of the times of the values, one per line.
     pub time_file: Option<PathBuf>,
@@ -215,7 +215,7 @@ impl AccelerationRecord {
         self.values.iter().fold(0.0, |m, v| m.max(v.abs()))
     }
 
-    /// Duration of the record [s].
+    /// Duration of the record \[s\].
     pub fn duration(&self) -> f64 {
         self.dt * self.values.len().saturating_sub(1) as f64
     }

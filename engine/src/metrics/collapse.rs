@@ -25,7 +25,7 @@ pub const STOREY_HEIGHT_LOSS: f64 = 0.2;
 /// by this fraction of the lowest storey's height.
 pub const ROOF_DROP_FRACTION: f64 = 0.2;
 
-/// Mean column tilt [deg] above which a collapse is called an overturning.
+/// Mean column tilt \[deg\] above which a collapse is called an overturning.
 pub const OVERTURNING_TILT_DEG: f64 = 30.0;
 
 /// What the run looked like at each output instant.
@@ -124,11 +124,11 @@ impl Tracker {
 pub struct CollapseReport {
     /// The frame lost vertical support (see the module documentation).
     pub collapsed: bool,
-    /// First output instant at which a storey or the roof had come down [s].
+    /// First output instant at which a storey or the roof had come down \[s\].
     pub collapse_time: Option<f64>,
-    /// Time of the trigger [s] (first blast or first broken spring).
+    /// Time of the trigger \[s\] (first blast or first broken spring).
     pub trigger: Option<f64>,
-    /// From the trigger until kinetic energy stays below 1 % of its peak [s];
+    /// From the trigger until kinetic energy stays below 1 % of its peak \[s\];
     /// only for a collapse.
     pub duration: Option<f64>,
     /// Kinetic energy was still above 1 % of its peak at the end of the run.
@@ -138,13 +138,13 @@ pub struct CollapseReport {
     pub storey_failures: Vec<(u32, f64)>,
     /// "vertical" or "overturning", and how many column lines came down.
     pub mode: Option<String>,
-    /// Mean tilt of the column blocks from vertical at the end [deg].
+    /// Mean tilt of the column blocks from vertical at the end \[deg\].
     pub overturning_angle_deg: f64,
-    /// Direction of the roof's horizontal displacement, from +x towards +y [deg].
+    /// Direction of the roof's horizontal displacement, from +x towards +y \[deg\].
     pub overturning_direction_deg: f64,
-    /// Horizontal displacement of the roof relative to the ground at the end [m].
+    /// Horizontal displacement of the roof relative to the ground at the end \[m\].
     pub roof_drift: f64,
-    /// Fall of the roof relative to the ground at the end [m].
+    /// Fall of the roof relative to the ground at the end \[m\].
     pub roof_drop: f64,
     pub peaks: ResponsePeaks,
     pub damage: DamageSummary,

@@ -42,7 +42,7 @@ impl DamageSummary {
 pub struct Side {
     pub kind: MemberKind,
     pub storey: u32,
-    /// Height of the block's centre at rest [m].
+    /// Height of the block's centre at rest \[m\].
     pub z: f64,
 }
 

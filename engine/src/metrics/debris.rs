@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 use crate::pipeline::world::World;
 use crate::record::MemberKind;
 
-/// Plan rectangle of the building at rest [m].
+/// Plan rectangle of the building at rest \[m\].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Footprint {
     pub min: [f64; 2],
@@ -40,7 +40,7 @@ impl Footprint {
 }
 
 /// A block is debris once it is this far below its level at t = 0, relative
-/// to the ground [m].
+/// to the ground \[m\].
 pub const DEBRIS_DROP: f64 = 0.5;
 
 /// Whether block `i` has fallen: down by more than [`DEBRIS_DROP`] relative to
@@ -55,26 +55,26 @@ pub fn is_debris(w: &World, i: usize) -> bool {
     separated || -super::response::relative_displacement(w, i).z > DEBRIS_DROP
 }
 
-/// Side of a pile-height cell [m].
+/// Side of a pile-height cell \[m\].
 pub const CELL: f64 = 1.0;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct DebrisReport {
     pub footprint: Footprint,
-    /// How far debris reaches beyond the footprint in +x, −x, +y, −y [m].
+    /// How far debris reaches beyond the footprint in +x, −x, +y, −y \[m\].
     pub extent: [f64; 4],
-    /// Largest distance of a block centre from the footprint [m].
+    /// Largest distance of a block centre from the footprint \[m\].
     pub max_throw: f64,
-    /// Highest debris top [m] anywhere.
+    /// Highest debris top \[m\] anywhere.
     pub max_height: f64,
     /// Pile-height grid: origin (lower-left corner), cell size, `nx` x `ny`
-    /// heights row by row from −y to +y [m].
+    /// heights row by row from −y to +y \[m\].
     pub origin: [f64; 2],
     pub cell: f64,
     pub nx: usize,
     pub ny: usize,
     pub heights: Vec<f64>,
-    /// Mass [kg] whose centres lie within each 1 m band of distance from the
+    /// Mass \[kg\] whose centres lie within each 1 m band of distance from the
     /// footprint; band 0 is inside it.
     pub mass_by_distance: Vec<f64>,
 }

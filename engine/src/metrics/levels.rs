@@ -11,7 +11,7 @@ pub struct LevelBlock {
     pub kind: MemberKind,
     pub storey: u32,
     pub grid: [u32; 2],
-    /// Top of the block at rest [m] (centre z plus half height).
+    /// Top of the block at rest \[m\] (centre z plus half height).
     pub top: f64,
 }
 
@@ -22,7 +22,7 @@ pub struct Levels {
     /// slab-column floor blocks) of each floor. A top storey without a floor
     /// (a bare column) is represented by the top block of each column line.
     pub blocks: Vec<Vec<usize>>,
-    /// Mean top of each level's blocks at rest [m].
+    /// Mean top of each level's blocks at rest \[m\].
     pub top: Vec<f64>,
     /// Per storey (index k − 1 for the storey under level k): the column lines
     /// as `(block of level k, block of level k − 1, height at rest [m])`.
@@ -121,7 +121,7 @@ impl Levels {
         self.blocks.len().saturating_sub(1)
     }
 
-    /// Height of each storey at rest [m], ground storey first.
+    /// Height of each storey at rest \[m\], ground storey first.
     pub fn storey_heights(&self) -> Vec<f64> {
         self.top.windows(2).map(|w| w[1] - w[0]).collect()
     }

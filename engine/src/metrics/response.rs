@@ -28,7 +28,7 @@ pub fn levels_of(w: &World) -> Levels {
     Levels::new(&blocks)
 }
 
-/// Displacement of block `i` relative to the ground since t = 0 [m].
+/// Displacement of block `i` relative to the ground since t = 0 \[m\].
 pub fn relative_displacement(w: &World, i: usize) -> Vector3<f64> {
     let rest = w
         .reference_position
@@ -49,7 +49,7 @@ pub fn mean_displacement(w: &World, blocks: &[usize]) -> Vector3<f64> {
     if n == 0 { sum } else { sum / n as f64 }
 }
 
-/// Force of interface `i`'s springs on its block A, in world axes [N]: the
+/// Force of interface `i`'s springs on its block A, in world axes \[N\]: the
 /// spring forces `[normal, t1, t2]` taken back through the interface frame the
 /// bond stage used.
 pub fn interface_force_on_a(w: &World, i: usize) -> Vector3<f64> {
@@ -70,7 +70,7 @@ pub fn interface_force_on_a(w: &World, i: usize) -> Vector3<f64> {
     to_world * sum
 }
 
-/// Force of the foundations on the structure [N], summed over the active
+/// Force of the foundations on the structure \[N\], summed over the active
 /// interfaces between a kinematic and a dynamic block.
 pub fn base_reaction(w: &World) -> Vector3<f64> {
     let (b, ifs) = (&w.blocks, &w.interfaces);
@@ -138,17 +138,17 @@ pub fn sample(w: &World, levels: &Levels) -> ResponseSample {
 /// its values at the end.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ResponsePeaks {
-    /// Largest interstorey drift ratio per storey, |(x, y)| [1].
+    /// Largest interstorey drift ratio per storey, |(x, y)| \[1\].
     pub drift: Vec<f64>,
-    /// Interstorey drift ratio per storey at the end of the run [1].
+    /// Interstorey drift ratio per storey at the end of the run \[1\].
     pub residual_drift: Vec<f64>,
-    /// Largest horizontal roof displacement relative to the ground [m].
+    /// Largest horizontal roof displacement relative to the ground \[m\].
     pub roof_displacement: f64,
-    /// Horizontal roof displacement relative to the ground at the end [m].
+    /// Horizontal roof displacement relative to the ground at the end \[m\].
     pub residual_roof_displacement: f64,
-    /// Largest |base shear| in x and in y [N].
+    /// Largest |base shear| in x and in y \[N\].
     pub base_shear: [f64; 2],
-    /// Largest vertical reaction [N].
+    /// Largest vertical reaction \[N\].
     pub vertical_reaction: f64,
     /// Largest horizontal roof acceleration, |(x, y)| [m/s²].
     pub roof_acceleration: f64,

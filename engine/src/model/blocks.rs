@@ -16,7 +16,7 @@ pub struct BlockInfo {
 /// All blocks. Index `i` of every array describes block `i`.
 #[derive(Clone, Debug, Default)]
 pub struct BlockSet {
-    /// Half-extents in the body frame [m].
+    /// Half-extents in the body frame \[m\].
     pub half_extents: Vec<Vector3<f64>>,
     pub mass: Vec<f64>,
     pub inv_mass: Vec<f64>,

@@ -13,14 +13,14 @@ use crate::record::{SpringKind, SpringState};
 pub struct InterfaceSet {
     pub block_a: Vec<u32>,
     pub block_b: Vec<u32>,
-    /// Interface centre in the body frame of block A and of block B [m].
+    /// Interface centre in the body frame of block A and of block B \[m\].
     pub anchor_a: Vec<Vector3<f64>>,
     pub anchor_b: Vec<Vector3<f64>>,
     /// Interface axes `(n, t1, t2)` as columns, in the body frames of A and B;
     /// `n` points from A to B.
     pub axes_a: Vec<Matrix3<f64>>,
     pub axes_b: Vec<Matrix3<f64>>,
-    /// Representative length `l_r = (l1 + l2)/2`, paper eq (1) [m].
+    /// Representative length `l_r = (l1 + l2)/2`, paper eq (1) \[m\].
     pub l_r: Vec<f64>,
     /// Springs in use on the interface (the rest of its stride is padding).
     pub spring_count: Vec<u32>,
@@ -48,7 +48,7 @@ impl InterfaceSet {
 #[derive(Clone, Debug, Default)]
 pub struct SpringSet {
     pub stride: usize,
-    /// Position in the interface plane along `(t1, t2)` [m].
+    /// Position in the interface plane along `(t1, t2)` \[m\].
     pub local: Vec<[f64; 2]>,
     pub kind: Vec<SpringKind>,
     pub area: Vec<f64>,
@@ -57,7 +57,7 @@ pub struct SpringSet {
     pub state: Vec<SpringState>,
     /// State last reported as an event; differs from `state` right after a change.
     pub reported: Vec<SpringState>,
-    /// Last force `[normal, t1, t2]` [N].
+    /// Last force `[normal, t1, t2]` \[N\].
     pub force: Vec<[f64; 3]>,
 }
 

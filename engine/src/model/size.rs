@@ -11,7 +11,7 @@ use crate::bond::{SpringHistory, SpringLaw};
 use crate::record::{SpringRecord, SpringState};
 use crate::scene::{Division, Scene, SceneError};
 
-/// Largest estimated memory of a model accepted by default [bytes]: 8 GiB
+/// Largest estimated memory of a model accepted by default \[bytes\]: 8 GiB
 /// (`rubble run --max-memory-gb` sets another).
 pub const MAX_MODEL_BYTES: u64 = 8 << 30;
 
@@ -24,7 +24,7 @@ pub struct ModelSize {
     pub springs: u64,
     /// Spring slots allocated: interfaces x the largest section's springs.
     pub slots: u64,
-    /// Estimated memory [bytes].
+    /// Estimated memory \[bytes\].
     pub bytes: u64,
 }
 

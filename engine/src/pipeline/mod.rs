@@ -29,11 +29,11 @@ use crate::record::{
 use crate::scene::{EventAction, Scene, SceneError, Settling, TimeStep};
 use stages::events::{Action, Scheduled};
 
-/// Shortest critical step accepted [s]: below it a run would take millions of
+/// Shortest critical step accepted \[s\]: below it a run would take millions of
 /// steps per second of simulated time; the model is refused instead.
 pub const MIN_CRITICAL_STEP: f64 = 1e-7;
 
-/// Upper bound on the step once springs are gone and nothing limits it [s]:
+/// Upper bound on the step once springs are gone and nothing limits it \[s\]:
 /// free debris and impacts are resolved at this rate at most.
 pub const MAX_STEP: f64 = 1e-3;
 
@@ -293,7 +293,7 @@ impl Simulation {
         self.stage_names().contains(&"contacts")
     }
 
-    /// Height of the building at rest: the highest block top [m].
+    /// Height of the building at rest: the highest block top \[m\].
     pub fn building_height(&self) -> f64 {
         let m = &self.header.model;
         m.blocks
@@ -303,7 +303,7 @@ impl Simulation {
             .fold(0.0, f64::max)
     }
 
-    /// The step in use [s].
+    /// The step in use \[s\].
     pub fn time_step(&self) -> f64 {
         self.nominal_dt
     }

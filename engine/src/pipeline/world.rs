@@ -28,7 +28,7 @@ pub struct World {
     pub springs: SpringSet,
     pub adjacency: Adjacency,
     pub members: Vec<MemberRecord>,
-    /// Simulation time [s], negative while settling.
+    /// Simulation time \[s\], negative while settling.
     pub time: f64,
     pub dt: f64,
     pub step: u64,
@@ -55,7 +55,7 @@ pub struct World {
     /// Block positions the gravitational potential is measured from (t = 0).
     pub reference_position: Vec<Vector3<f64>>,
     /// Elastic energy the springs held when a `cut` or `remove` took them away
-    /// [J], cumulative: released from the balance (`pipeline::balance`).
+    /// \[J\], cumulative: released from the balance (`pipeline::balance`).
     pub released_strain: f64,
 }
 
@@ -98,7 +98,7 @@ impl World {
         format!("block {i} ({label})")
     }
 
-    /// Kinetic energy of the dynamic blocks [J].
+    /// Kinetic energy of the dynamic blocks \[J\].
     pub fn kinetic_energy(&self) -> f64 {
         let b = &self.blocks;
         (0..b.len())
@@ -107,7 +107,7 @@ impl World {
             .sum()
     }
 
-    /// Gravitational potential of block `i` relative to its reference position [J].
+    /// Gravitational potential of block `i` relative to its reference position \[J\].
     pub fn block_potential(&self, i: usize) -> f64 {
         let b = &self.blocks;
         let reference = self.reference_position.get(i).copied().unwrap_or_default();
@@ -115,7 +115,7 @@ impl World {
     }
 
     /// Gravitational potential of the dynamic blocks relative to the reference
-    /// positions (set at t = 0) [J].
+    /// positions (set at t = 0) \[J\].
     pub fn potential_energy(&self) -> f64 {
         let b = &self.blocks;
         (0..b.len())
@@ -124,7 +124,7 @@ impl World {
             .sum()
     }
 
-    /// Kinetic energy of block `i` [J].
+    /// Kinetic energy of block `i` \[J\].
     pub fn block_kinetic(&self, i: usize) -> f64 {
         let b = &self.blocks;
         0.5 * b.mass[i] * b.velocity[i].norm_squared()

@@ -145,7 +145,7 @@ impl BlockState {
 /// Static description of one block, written once per recording.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BlockRecord {
-    /// Half-extents along the block's local x, y, z axes [m].
+    /// Half-extents along the block's local x, y, z axes \[m\].
     pub half_extents: [f64; 3],
     pub mass: f64,
     pub kind: MemberKind,
@@ -174,9 +174,9 @@ pub struct InterfaceRecord {
 pub struct SpringRecord {
     pub interface: u32,
     pub kind: SpringKind,
-    /// Position in the interface plane [m], along its two in-plane axes.
+    /// Position in the interface plane \[m\], along its two in-plane axes.
     pub local: [f64; 2],
-    /// Representative area [m²].
+    /// Representative area \[m²\].
     pub area: f64,
 }
 
@@ -195,11 +195,11 @@ pub struct ModelRecord {
     pub interfaces: Vec<InterfaceRecord>,
     pub springs: Vec<SpringRecord>,
     pub members: Vec<MemberRecord>,
-    /// Initial block positions [m] (before settling), world frame, z up.
+    /// Initial block positions \[m\] (before settling), world frame, z up.
     pub initial_positions: Vec<[f64; 3]>,
 }
 
-/// Energies at one instant [J]. The balance closes when
+/// Energies at one instant \[J\]. The balance closes when
 /// `kinetic + potential + bond_work + damping + impact + friction - input_work`
 /// stays at its value at t = 0.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -285,9 +285,9 @@ pub struct Counters {
 /// State of the whole model at one output instant.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Frame {
-    /// Simulation time [s]; negative during the gravity settling phase.
+    /// Simulation time \[s\]; negative during the gravity settling phase.
     pub time: f64,
-    /// Block centre positions [m], `[N][3]`.
+    /// Block centre positions \[m\], `[N][3]`.
     pub positions: Vec<[f64; 3]>,
     /// Block orientations as unit quaternions `(x, y, z, w)`, `[N][4]`.
     pub orientations: Vec<[f64; 4]>,
@@ -401,7 +401,7 @@ pub struct RunSummary {
     pub status: RunStatus,
     pub steps: u64,
     pub wall_seconds: f64,
-    /// Time step used in the main phase [s] (the smallest one if it changed).
+    /// Time step used in the main phase \[s\] (the smallest one if it changed).
     pub time_step: f64,
     pub end_time: f64,
     pub broken_springs: u32,
@@ -418,15 +418,15 @@ pub struct RunSummary {
 /// Pile-height map and mass against distance from the footprint.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DebrisGrid {
-    /// Lower-left corner of the grid [m].
+    /// Lower-left corner of the grid \[m\].
     pub origin: [f64; 2],
-    /// Cell side [m].
+    /// Cell side \[m\].
     pub cell: f64,
     pub nx: u32,
     pub ny: u32,
-    /// Highest debris top per cell, `ny` rows of `nx` from −y to +y [m].
+    /// Highest debris top per cell, `ny` rows of `nx` from −y to +y \[m\].
     pub heights: Vec<f64>,
-    /// Mass [kg] per 1 m band of distance from the footprint; band 0 is inside.
+    /// Mass \[kg\] per 1 m band of distance from the footprint; band 0 is inside.
     pub mass_by_distance: Vec<f64>,
 }
 
@@ -437,7 +437,7 @@ pub struct RecordingHeader {
     /// The scene file's text, verbatim.
     pub scene_text: String,
     pub model: ModelRecord,
-    /// Nominal output interval [s].
+    /// Nominal output interval \[s\].
     pub output_interval: f64,
     /// The ground motion applied, if any (the `/ground_motion` group).
     pub ground_motion: Option<super::AppliedGroundMotion>,

@@ -18,9 +18,9 @@ pub struct AppliedComponent {
     pub unit: String,
     /// Layout it was read in, e.g. "PEER AT2 (NGA-West2 header)".
     pub format: String,
-    /// Time step of the record [s], before any time scale.
+    /// Time step of the record \[s\], before any time scale.
     pub dt: f64,
-    /// Peak absolute acceleration of the record as read, before scaling [g].
+    /// Peak absolute acceleration of the record as read, before scaling \[g\].
     pub record_pga_g: f64,
 }
 
@@ -32,12 +32,12 @@ pub struct AppliedGroundMotion {
     /// Factor applied to the records: one value for a single play, one per level
     /// for a shaking-table protocol.
     pub scales: Vec<f64>,
-    /// Peak absolute ground acceleration applied per axis [g] (0 without a
+    /// Peak absolute ground acceleration applied per axis \[g\] (0 without a
     /// component); for a protocol, that of its strongest level.
     pub pga_g: [f64; 3],
     /// Factor on the record's time axis.
     pub time_scale: f64,
-    /// Scene time at which the record starts [s].
+    /// Scene time at which the record starts \[s\].
     pub start: f64,
 }
 

@@ -222,7 +222,7 @@ impl Recording {
         self.times.len()
     }
 
-    /// Times of all frames [s], cached.
+    /// Times of all frames \[s\], cached.
     pub fn times(&self) -> &[f64] {
         &self.times
     }

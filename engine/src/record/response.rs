@@ -11,15 +11,15 @@ use ndarray::IxDyn;
 pub struct ResponseSample {
     pub time: f64,
     /// Per storey (ground storey first): mean horizontal displacement of the
-    /// floor above it relative to the ground, from its position at t = 0 [m].
+    /// floor above it relative to the ground, from its position at t = 0 \[m\].
     pub floor_displacement: Vec<[f64; 2]>,
     /// Per storey: interstorey drift ratio in x and y (difference of the floor
-    /// displacements above and below over the storey height) [1].
+    /// displacements above and below over the storey height) \[1\].
     pub drift_ratio: Vec<[f64; 2]>,
     /// Horizontal force the structure exerts on its foundations, from the
-    /// springs of the foundation interfaces [N]; equals a static lateral load.
+    /// springs of the foundation interfaces \[N\]; equals a static lateral load.
     pub base_shear: [f64; 2],
-    /// Upward force of the foundations on the structure [N]; equals the
+    /// Upward force of the foundations on the structure \[N\]; equals the
     /// weight at rest.
     pub vertical_reaction: f64,
     /// Absolute acceleration of the roof's centre of mass [m/s²].
@@ -52,7 +52,7 @@ pub struct ResponseDatasets {
     ground: [Dataset; 3],
 }
 
-/// Creates the group with `storey_heights` [m] and the empty growing datasets.
+/// Creates the group with `storey_heights` \[m\] and the empty growing datasets.
 pub fn create(file: &File, storey_heights: &[f64]) -> hdf5::Result<ResponseDatasets> {
     use super::layout::{ATTR_COLUMNS, growing_plain, write_names_attr, write_units};
     let g: Group = file.create_group(GROUP)?;
@@ -127,14 +127,14 @@ impl ResponseDatasets {
 /// The response histories of a recording.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ResponseHistory {
-    /// Storey heights at rest [m], ground storey first.
+    /// Storey heights at rest \[m\], ground storey first.
     pub storey_height: Vec<f64>,
     /// One sample per frame, in frame order.
     pub samples: Vec<ResponseSample>,
 }
 
 impl ResponseHistory {
-    /// Largest |value| of `f` over the samples at or after `from` [s].
+    /// Largest |value| of `f` over the samples at or after `from` \[s\].
     pub fn peak(&self, from: f64, f: impl Fn(&ResponseSample) -> f64) -> f64 {
         self.samples
             .iter()

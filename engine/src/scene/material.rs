@@ -3,11 +3,11 @@
 /// Concrete (DESIGN §3.3), SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ConcreteMaterial {
-    /// Prism compressive strength `f_c` [Pa].
+    /// Prism compressive strength `f_c` \[Pa\].
     pub fc: f64,
-    /// Tensile strength `f_t` [Pa].
+    /// Tensile strength `f_t` \[Pa\].
     pub ft: f64,
-    /// Elastic modulus `E_c` [Pa].
+    /// Elastic modulus `E_c` \[Pa\].
     pub ec: f64,
     /// Strain at compressive strength `ε_co`.
     pub eps_co: f64,
@@ -29,9 +29,9 @@ impl ConcreteMaterial {
 /// Reinforcing steel, SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SteelMaterial {
-    /// Yield strength [Pa].
+    /// Yield strength \[Pa\].
     pub fy: f64,
-    /// Elastic modulus [Pa].
+    /// Elastic modulus \[Pa\].
     pub es: f64,
     /// Post-yield stiffness as a fraction of `E_s`.
     pub hardening: f64,

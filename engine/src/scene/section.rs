@@ -5,7 +5,7 @@ use super::material::{ConcreteMaterial, SteelMaterial};
 /// A longitudinal bar at its true position in the section.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bar {
-    /// Position [m] along the section's width axis (b) and depth axis (h),
+    /// Position \[m\] along the section's width axis (b) and depth axis (h),
     /// measured from the section centre.
     pub y: f64,
     pub z: f64,
@@ -38,7 +38,7 @@ pub struct Section {
     pub steel: SteelMaterial,
     pub bars: Vec<Bar>,
     pub stirrups: Option<Stirrups>,
-    /// Mohr–Coulomb cohesion [Pa] and friction coefficient of the lattices.
+    /// Mohr–Coulomb cohesion \[Pa\] and friction coefficient of the lattices.
     pub cohesion: f64,
     pub friction: f64,
 }

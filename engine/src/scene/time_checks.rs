@@ -7,12 +7,12 @@ use super::file::RawScene;
 use super::validate::{Origin, Settling, TimeStep};
 use crate::scene::SceneError;
 
-/// Longest main phase accepted [s]: a collapse is over in seconds, an
+/// Longest main phase accepted \[s\]: a collapse is over in seconds, an
 /// earthquake record in minutes; beyond a day of simulated time a value is a
 /// unit mistake.
 pub const MAX_END_TIME: f64 = 86_400.0;
 
-/// Longest settling phase accepted [s]; settling needs a few periods of the
+/// Longest settling phase accepted \[s\]; settling needs a few periods of the
 /// frame's slowest mode.
 pub const MAX_SETTLING: f64 = 3_600.0;
 

@@ -62,7 +62,7 @@ impl Origin {
 pub enum TimeStep {
     /// A fraction of the estimated critical step.
     SafetyFactor(f64),
-    /// A given step [s]; refused if above the stability estimate.
+    /// A given step \[s\]; refused if above the stability estimate.
     Fixed { step: f64, origin: Origin },
 }
 
@@ -85,7 +85,7 @@ pub struct Effects {
     pub contacts: bool,
     /// Mass-proportional damping `α` [1/s], on velocity relative to the ground.
     pub mass_damping: f64,
-    /// Stiffness-proportional spring dashpots `β` [s].
+    /// Stiffness-proportional spring dashpots `β` \[s\].
     pub stiffness_damping: f64,
 }
 
@@ -111,7 +111,7 @@ pub struct FrameSpec {
     pub slab_thickness: f64,
     /// Superimposed floor mass [kg/m²].
     pub floor_extra_mass: f64,
-    /// Width of floor carried by a planar frame (bays in one direction only) [m].
+    /// Width of floor carried by a planar frame (bays in one direction only) \[m\].
     pub tributary_width: Option<f64>,
     pub foundation_depth: f64,
     /// Where the frame is described, for errors found on the generated model.
@@ -159,7 +159,7 @@ pub struct Selection {
 }
 
 /// A constant force shared equally by the selected blocks, ramped in during
-/// settling [N].
+/// settling \[N\].
 #[derive(Clone, Debug, PartialEq)]
 pub struct PointLoad {
     pub select: Selection,
@@ -199,7 +199,7 @@ pub struct GroundMotionSpec {
     pub levels: Vec<f64>,
     /// Part of the record played [s of the record]; the whole record if `None`.
     pub duration: Option<f64>,
-    /// Rest between levels [s].
+    /// Rest between levels \[s\].
     pub rest: f64,
     pub origin: Origin,
     /// How the record files are read, and where each key sits.

@@ -9,7 +9,7 @@ use std::sync::{Arc, Mutex};
 use super::{MATERIALS, Settings, StudyError, build, probe, run_to_end};
 
 const NAME: &str = "cantilever";
-/// Length [m] and tip load [N].
+/// Length \[m\] and tip load \[N\].
 pub const LENGTH: f64 = 4.0;
 pub const LOAD: f64 = 20e3;
 
@@ -77,7 +77,7 @@ pub fn expected_deflection(blocks: u32) -> f64 {
     LOAD * a.powi(3) / (3.0 * p.ei) + LOAD * a / p.ga
 }
 
-/// First period of the uniform Timoshenko cantilever, Dunkerley's estimate [s].
+/// First period of the uniform Timoshenko cantilever, Dunkerley's estimate \[s\].
 pub fn expected_period() -> f64 {
     let p = props();
     let beta = 1.875_104_07_f64;

@@ -32,10 +32,10 @@ impl Default for ExampleSource {
     }
 }
 
-/// PGA of the shaking-table level the study plays [g].
+/// PGA of the shaking-table level the study plays \[g\].
 pub const SHAKING_LEVEL_G: f64 = 1.0;
 
-/// How long each example runs [s]: the demolition (`None`: to the scene's own
+/// How long each example runs \[s\]: the demolition (`None`: to the scene's own
 /// end) and the shaking-table level. The quick check runs their first moments.
 pub fn durations(quick: bool) -> (Option<f64>, f64) {
     if quick { (Some(1.0), 0.5) } else { (None, 5.0) }

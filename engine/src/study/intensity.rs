@@ -43,7 +43,7 @@ pub struct Level {
     /// Totals at the end of the level.
     pub broken_springs: u32,
     pub separations: u32,
-    /// Fall of the roof at the end of the level [m].
+    /// Fall of the roof at the end of the level \[m\].
     pub roof_drop: f64,
     /// The roof came down by more than half the lowest storey height.
     pub collapsed: bool,
@@ -59,7 +59,7 @@ pub struct Outcome {
     pub debris: Option<DebrisReport>,
     /// Cracks that opened under gravity, before any shaking.
     pub cracked_by_gravity: bool,
-    /// Wall time of all runs [s].
+    /// Wall time of all runs \[s\].
     pub wall_seconds: f64,
 }
 
@@ -68,7 +68,7 @@ pub type MakeSinks<'a> =
     &'a mut dyn FnMut(&RecordingHeader, &str) -> Result<Vec<Box<dyn FrameSink>>, SinkError>;
 
 /// The shaking-table protocol of the scene's `levels_g` (one run), or without
-/// it one run per entry of `levels_g` [g] on the undamaged frame, stopping at
+/// it one run per entry of `levels_g` \[g\] on the undamaged frame, stopping at
 /// the first level that collapses it.
 pub fn run(scene: &Scene, levels_g: &[f64], make_sinks: MakeSinks) -> Result<Outcome, SceneError> {
     let Some(g) = scene.ground_motion.as_ref() else {

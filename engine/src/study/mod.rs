@@ -196,7 +196,7 @@ pub struct Outcome {
     pub measured: f64,
     /// `measured / expected − 1`.
     pub error: f64,
-    /// Wall time of model generation and simulation [s].
+    /// Wall time of model generation and simulation \[s\].
     pub wall_seconds: f64,
     pub steps: u64,
 }

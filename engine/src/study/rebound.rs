@@ -10,7 +10,7 @@ use crate::contact::RestitutionLaw;
 use crate::scene::G;
 
 const NAME: &str = "rebound";
-/// Drop height [m]: the removed blocks' length.
+/// Drop height \[m\]: the removed blocks' length.
 pub const HEIGHT: f64 = 1.0;
 const BLOCK: f64 = 0.5;
 

@@ -24,7 +24,7 @@ pub struct Ground {
     pub centre: [f32; 2],
     pub height: f32,
     pub half_extent: f32,
-    /// Minor grid spacing [m]; every fifth line is darker.
+    /// Minor grid spacing \[m\]; every fifth line is darker.
     pub spacing: f32,
 }
 

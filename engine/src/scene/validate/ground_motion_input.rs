@@ -18,7 +18,7 @@ pub const MAX_RECORD_SECONDS: f64 = 1e5;
 pub struct GroundMotionInput {
     /// Unit of the record values; `None` where the files must state it.
     pub unit: Option<AccelerationUnit>,
-    /// Time step of records given as values only [s].
+    /// Time step of records given as values only \[s\].
     pub dt: Option<f64>,
     /// Files of times for the x, y, z values.
     pub time_files: [Option<PathBuf>; 3],
