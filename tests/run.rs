@@ -45,7 +45,7 @@ fn run_writes_a_recording_with_settling_frames_and_a_summary() {
     // is never shortened to land on one.
     assert!((times[times.len() - 1] - 1.0).abs() <= 0.5 * summary.time_step);
     assert!(
-        times.iter().any(|&t| t == 0.0),
+        times.contains(&0.0),
         "the settled state at t = 0 is a frame"
     );
     assert_eq!(summary.status, RunStatus::Completed);

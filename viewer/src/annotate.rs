@@ -92,9 +92,9 @@ impl Canvas<'_, '_> {
         }
         let a = alpha.min(1.0);
         let i = ((y * w + x) * 4) as usize;
-        for k in 0..3 {
-            let old = self.image.pixels[i + k] as f32;
-            self.image.pixels[i + k] = (old + (colour[k] as f32 - old) * a).round() as u8;
+        for (px, &c) in self.image.pixels[i..i + 3].iter_mut().zip(&colour) {
+            let old = *px as f32;
+            *px = (old + (c as f32 - old) * a).round() as u8;
         }
         self.image.pixels[i + 3] = 255;
     }

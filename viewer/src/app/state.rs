@@ -148,7 +148,7 @@ impl ViewerState {
         crate::offscreen::write_png(path, &image)
     }
 
-    /// Where the screenshot button writes: out/<scene>-t<time>.png.
+    /// Where the screenshot button writes: `out/<scene>-t<time>.png`.
     pub fn screenshot_path(&self) -> std::path::PathBuf {
         let name: String = self
             .store
