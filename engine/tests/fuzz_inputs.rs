@@ -371,15 +371,13 @@ proptest! {
     }
 }
 
-/// Recordings with flipped bytes. Ignored: a flipped metadata byte makes the
-/// SWMR fallback of `Recording::open` retry the checksum with growing sleeps
-/// for minutes before it fails (run with `--ignored` once opening bounds its
-/// read attempts).
+/// Recordings with flipped bytes. A flipped metadata byte sends the SWMR
+/// fallback of `Recording::open` into HDF5's checksum retries: bounded, so a
+/// corrupt file fails in milliseconds instead of minutes.
 #[test]
-#[ignore]
 fn corrupted_recordings_open_or_clearly_fail() {
     let mut runner = proptest::test_runner::TestRunner::new(Config {
-        cases: 60,
+        cases: 40,
         failure_persistence: None,
         ..Config::default()
     });

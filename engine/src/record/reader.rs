@@ -120,6 +120,20 @@ pub struct Recording {
     summary: Option<RunSummary>,
 }
 
+/// Read attempts of a SWMR reader on a metadata checksum mismatch. HDF5
+/// retries a torn read (the writer flushing at that instant) with sleeps that
+/// double from 1 µs; its default of 100 attempts spends minutes on a file that
+/// is simply corrupt. 16 attempts wait about 65 ms in all: plenty for a writer
+/// to finish a flush, and a damaged file fails at once.
+const SWMR_READ_ATTEMPTS: u32 = 16;
+
+/// Opens `path` as a SWMR reader with bounded read attempts.
+fn open_swmr(path: &Path) -> hdf5::Result<File> {
+    File::with_options()
+        .with_fapl(|p| p.metadata_read_attempts(SWMR_READ_ATTEMPTS))
+        .open_as(path, OpenMode::ReadSWMR)
+}
+
 impl Recording {
     /// Opens a recording to read. A file whose writer is still running, or was
     /// killed, is opened as a SWMR reader and shows what was committed.
@@ -158,12 +172,10 @@ impl Recording {
         // A plain read-only open fails on a file still flagged as being written;
         // a SWMR reader is allowed there.
         let opened = if follow {
-            File::open_as(path, OpenMode::ReadSWMR).map(|f| (f, true))
+            open_swmr(path).map(|f| (f, true))
         } else {
             File::open(path).map(|f| (f, false)).or_else(|first| {
-                File::open_as(path, OpenMode::ReadSWMR)
-                    .map(|f| (f, true))
-                    .map_err(|_| first)
+                open_swmr(path).map(|f| (f, true)).map_err(|_| first)
             })
         };
         let (file, swmr) = opened.map_err(|source| {
