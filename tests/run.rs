@@ -3,9 +3,8 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 
-use common::{rubble, succeed};
+use common::{rubble, send_signal, spawn_run, succeed, wait_for_frame_after};
 use engine::record::{Recording, RunStatus};
 
 fn model(name: &str) -> PathBuf {
@@ -123,31 +122,10 @@ fn ctrl_c_stops_the_run_and_leaves_a_readable_recording() {
     let scene = dir.path().join("long.toml");
     std::fs::write(&scene, text).unwrap();
     let out = dir.path().join("long.h5");
-    let child = rubble()
-        .args(["run", "-q"])
-        .arg(&scene)
-        .arg("-o")
-        .arg(&out)
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let child = spawn_run(&scene, &out);
     // Wait until frames of the main phase are on disk, then interrupt.
-    let t0 = std::time::Instant::now();
-    loop {
-        std::thread::sleep(std::time::Duration::from_millis(200));
-        if let Ok(rec) = Recording::open_follow(&out)
-            && rec.times().last().is_some_and(|&t| t > 0.1)
-        {
-            break;
-        }
-        assert!(t0.elapsed().as_secs() < 120, "run made no progress");
-    }
-    let status = Command::new("kill")
-        .arg("-INT")
-        .arg(child.id().to_string())
-        .status()
-        .unwrap();
-    assert!(status.success());
+    wait_for_frame_after(&out, 0.1);
+    send_signal(&child, "INT");
     let res = child.wait_with_output().unwrap();
     assert_eq!(
         res.status.code(),

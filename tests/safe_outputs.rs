@@ -7,7 +7,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use common::{rubble, succeed};
+use common::{rubble, send_signal, spawn_run, succeed, wait_for_frame_after};
 use engine::record::target::partial_path;
 use engine::record::{Recording, RunStatus};
 
@@ -103,31 +103,9 @@ fn every_stop_signal_ends_with_a_complete_recording_and_its_exit_status() {
     let scene = portal(dir.path(), 600.0);
     for (signal, code) in [("INT", 130), ("TERM", 143), ("HUP", 129)] {
         let out = dir.path().join(format!("{signal}.h5"));
-        let child = rubble()
-            .args(["run", "-q"])
-            .arg(&scene)
-            .arg("-o")
-            .arg(&out)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        let t0 = std::time::Instant::now();
-        loop {
-            std::thread::sleep(std::time::Duration::from_millis(100));
-            if let Ok(rec) = Recording::open_follow(&out)
-                && rec.times().last().is_some_and(|&t| t > 0.0)
-            {
-                break;
-            }
-            assert!(t0.elapsed().as_secs() < 120, "run made no progress");
-        }
-        let sent = Command::new("kill")
-            .arg(format!("-{signal}"))
-            .arg(child.id().to_string())
-            .status()
-            .unwrap();
-        assert!(sent.success());
+        let child = spawn_run(&scene, &out);
+        wait_for_frame_after(&out, 0.0);
+        send_signal(&child, signal);
         let res = child.wait_with_output().unwrap();
         assert_eq!(
             res.status.code(),
@@ -160,15 +138,7 @@ fn a_closed_or_full_stdout_ends_quietly_and_the_recording_is_finished() {
     let scene = portal(dir.path(), 0.05);
     let out = dir.path().join("piped.h5");
     // The reader goes away at once, as `| head -n 0` does.
-    let mut child = rubble()
-        .args(["run", "-q"])
-        .arg(&scene)
-        .arg("-o")
-        .arg(&out)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut child = spawn_run(&scene, &out);
     drop(child.stdout.take());
     let res = child.wait_with_output().unwrap();
     assert!(!stderr(&res).contains("panicked"), "{}", stderr(&res));

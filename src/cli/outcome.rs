@@ -53,24 +53,41 @@ pub fn outcome(c: &CollapseReport) -> String {
             ),
         );
     }
+    // The peaks are taken until a collapse begins; after it a "residual drift"
+    // would be the rubble's lean, so a collapse reports the peaks alone.
     let p = &c.peaks;
+    let before = match (c.collapsed, c.collapse_time) {
+        (true, Some(t)) => format!(" (before the collapse at {t:.3} s)"),
+        (true, None) => " (before the collapse)".to_string(),
+        _ => String::new(),
+    };
     for (k, d) in p.drift.iter().enumerate() {
         let residual = p.residual_drift.get(k).copied().unwrap_or(0.0);
-        line(
-            if k == 0 { "drift" } else { "" },
+        let text = if c.collapsed {
+            format!("storey {}: peak {:.3} %{before}", k + 1, d * 100.0)
+        } else {
             format!(
                 "storey {}: peak {:.3} %, residual {:.3} %",
                 k + 1,
                 d * 100.0,
                 residual * 100.0
-            ),
-        );
+            )
+        };
+        line(if k == 0 { "drift" } else { "" }, text);
     }
+    let roof = if c.collapsed {
+        format!("roof displacement peak {:.4} m", p.roof_displacement)
+    } else {
+        format!(
+            "roof displacement peak {:.4} m, residual {:.4} m",
+            p.roof_displacement, p.residual_roof_displacement
+        )
+    };
     line(
         "response",
         format!(
-            "roof displacement peak {:.4} m, residual {:.4} m; roof acceleration peak {:.3} m/s2",
-            p.roof_displacement, p.residual_roof_displacement, p.roof_acceleration
+            "{roof}; roof acceleration peak {:.3} m/s2{before}",
+            p.roof_acceleration
         ),
     );
     line(

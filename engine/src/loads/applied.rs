@@ -7,7 +7,7 @@
 use crate::record::{AppliedComponent, AppliedGroundMotion};
 use crate::scene::{GroundMotionSpec, SceneError};
 
-use super::ground_motion::{Axis, GroundMotion, GroundMotionOptions, protocol};
+use super::ground_motion::{Axis, GroundMotion, GroundMotionOptions, protocol, reference_peak};
 use super::record::{AccelerationRecord, MAX_PLAUSIBLE_PGA_G, STANDARD_GRAVITY};
 
 /// The motion, the scene time at which it starts, and what was applied.
@@ -18,19 +18,6 @@ pub struct Built {
 }
 
 const AXES: [(Axis, &str); 3] = [(Axis::X, "x"), (Axis::Y, "y"), (Axis::Z, "z")];
-
-/// Largest horizontal peak of the records, or the vertical one without any.
-fn reference_peak(records: &[(Axis, AccelerationRecord)]) -> f64 {
-    let peak = |horizontal: bool| {
-        records
-            .iter()
-            .filter(|(a, _)| (*a != Axis::Z) == horizontal)
-            .map(|(_, r)| r.peak())
-            .fold(0.0, f64::max)
-    };
-    let h = peak(true);
-    if h > 0.0 { h } else { peak(false) }
-}
 
 /// Builds the ground motion of `g`.
 pub fn build(g: &GroundMotionSpec) -> Result<Built, SceneError> {

@@ -126,6 +126,20 @@ impl Component {
     }
 }
 
+/// Largest horizontal peak of the records, or the vertical one without any:
+/// the component a target PGA or a protocol level refers to.
+pub(crate) fn reference_peak(records: &[(Axis, AccelerationRecord)]) -> f64 {
+    let peak = |horizontal: bool| {
+        records
+            .iter()
+            .filter(|(a, _)| (*a != Axis::Z) == horizontal)
+            .map(|(_, r)| r.peak())
+            .fold(0.0, f64::max)
+    };
+    let h = peak(true);
+    if h > 0.0 { h } else { peak(false) }
+}
+
 /// The shaking-table protocol: the records played once per level, each play
 /// scaled so the strongest horizontal component (vertical if none) peaks at
 /// the level [m/s²], with `rest` seconds (of record time) of stillness after it.
@@ -136,18 +150,7 @@ pub fn protocol(
     levels: &[f64],
     rest: f64,
 ) -> Result<Vec<(Axis, AccelerationRecord)>, GroundMotionError> {
-    let peak = |horizontal: bool| {
-        records
-            .iter()
-            .filter(|(a, _)| (*a != Axis::Z) == horizontal)
-            .map(|(_, r)| r.peak())
-            .fold(0.0, f64::max)
-    };
-    let reference = if peak(true) > 0.0 {
-        peak(true)
-    } else {
-        peak(false)
-    };
+    let reference = reference_peak(records);
     let mut out = Vec::with_capacity(records.len());
     for (axis, r) in records {
         let gap = (rest / r.dt).round();

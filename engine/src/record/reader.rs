@@ -174,9 +174,9 @@ impl Recording {
         let opened = if follow {
             open_swmr(path).map(|f| (f, true))
         } else {
-            File::open(path).map(|f| (f, false)).or_else(|first| {
-                open_swmr(path).map(|f| (f, true)).map_err(|_| first)
-            })
+            File::open(path)
+                .map(|f| (f, false))
+                .or_else(|first| open_swmr(path).map(|f| (f, true)).map_err(|_| first))
         };
         let (file, swmr) = opened.map_err(|source| {
             if has_hdf5_signature(path) {
