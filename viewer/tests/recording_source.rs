@@ -2,7 +2,8 @@
 
 use std::path::Path;
 
-use engine::record::{FrameSink, Recorder, RunStatus, RunSummary};
+use engine::record::{FrameSink, Recorder, ResponseSample, RunStatus, RunSummary};
+use viewer::app::{base_shear_series, drift_series};
 use viewer::store::{StoreError, open_recording};
 
 fn summary(end: f64) -> RunSummary {
@@ -85,4 +86,82 @@ fn a_file_that_is_not_a_recording_is_a_clear_error() {
         .err()
         .unwrap();
     assert!(missing.to_string().contains("missing.h5"), "{missing}");
+}
+
+/// Drift ratio of `storey` in frame `k` written by [`write_with_response`]:
+/// distinct per storey, frame and direction.
+fn drift(storey: usize, k: usize) -> [f64; 2] {
+    let a = 1e-3 * (storey + 1) as f64 * k as f64;
+    [a, -2.0 * a]
+}
+
+/// Writes `frames` frames, each preceded by its response row, like a run does.
+fn write_with_response(path: &Path, frames: usize) -> (Vec<engine::record::Frame>, usize) {
+    let header = viewer::synthetic::building(1, 3, 1);
+    let storeys = engine::metrics::Levels::of_model(&header.model)
+        .storey_heights()
+        .len();
+    let frames = viewer::synthetic::collapse(&header, frames, 0.8);
+    let mut rec: Box<dyn FrameSink> = Box::new(Recorder::create(path, &header).unwrap());
+    for (k, f) in frames.iter().enumerate() {
+        let sample = ResponseSample {
+            time: f.time,
+            floor_displacement: vec![[0.0; 2]; storeys],
+            drift_ratio: (0..storeys).map(|s| drift(s, k)).collect(),
+            base_shear: [1500.0 * k as f64, -250.0 * k as f64],
+            vertical_reaction: 1e4,
+            ..ResponseSample::default()
+        };
+        rec.response(&sample).unwrap();
+        rec.frame(f.clone()).unwrap();
+    }
+    rec.finish(&summary(frames.last().unwrap().time)).unwrap();
+    (frames, storeys)
+}
+
+#[test]
+fn response_histories_reach_the_plots_through_the_store() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.h5");
+    let (frames, storeys) = write_with_response(&path, 6);
+    assert!(storeys >= 2, "the test building has {storeys} storeys");
+    let store = open_recording(&path, false).unwrap();
+    let history = store
+        .response()
+        .expect("the recording has response histories");
+    assert_eq!(history.storey_height.len(), storeys);
+    assert_eq!(history.samples.len(), frames.len());
+    for axis in 0..2 {
+        let drifts = drift_series(history, axis);
+        assert_eq!(drifts.len(), storeys);
+        for (s, series) in drifts.iter().enumerate() {
+            assert_eq!(series.name, format!("storey {}", s + 1));
+            assert_eq!(series.points.len(), frames.len());
+            for (k, p) in series.points.iter().enumerate() {
+                assert_eq!(p[0], frames[k].time);
+                // Ratio to per cent.
+                assert!((p[1] - 100.0 * drift(s, k)[axis]).abs() < 1e-12, "{p:?}");
+            }
+        }
+    }
+    let shear = base_shear_series(history);
+    assert_eq!(shear.len(), 2);
+    for (k, f) in frames.iter().enumerate() {
+        // Newtons to kilonewtons.
+        assert_eq!(shear[0].points[k], [f.time, 1.5 * k as f64]);
+        assert_eq!(shear[1].points[k], [f.time, -0.25 * k as f64]);
+    }
+}
+
+#[test]
+fn a_recording_without_response_rows_plots_none() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.h5");
+    write_recording(&path, 3);
+    let store = open_recording(&path, false).unwrap();
+    if let Some(history) = store.response() {
+        assert!(history.samples.is_empty());
+        assert!(drift_series(history, 0).is_empty());
+        assert!(base_shear_series(history).is_empty());
+    }
 }

@@ -4,6 +4,7 @@
 mod controls;
 mod plots;
 mod selection;
+mod series;
 mod state;
 mod ui;
 mod window;
@@ -15,6 +16,7 @@ use engine::record::{LiveCommand, LiveMessage};
 
 pub use controls::{Action, SHORTCUTS, actions, apply};
 pub use selection::{BlockInfo, block_info, column_blocks, member_blocks, storey_columns};
+pub use series::{MAX_POINTS, NamedSeries, base_shear_series, drift_series, energy_series};
 pub use state::ViewerState;
 
 use crate::render::RenderError;

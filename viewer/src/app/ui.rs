@@ -1,5 +1,5 @@
 //! The egui panels: inspector (colouring, views, counters, picked block, live
-//! controls), timeline with the energy plot, and the 3-D viewport's input.
+//! controls), timeline with the energy and response plots, and the 3-D viewport's input.
 
 use egui::{Color32, Rect, Sense, Ui};
 
@@ -284,7 +284,7 @@ fn timeline(ui: &mut Ui, state: &mut ViewerState) {
             state.time.scrub(t, range);
         }
     }
-    super::plots::energy_plot(ui, state);
+    super::plots::timeline_plots(ui, state);
 }
 
 /// Mouse in the 3-D viewport: left drag orbits, right (or shift + left) drag pans,

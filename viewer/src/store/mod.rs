@@ -12,7 +12,7 @@ mod recording;
 
 use std::sync::Arc;
 
-use engine::record::{Energies, Event, Frame, RecordingHeader, RunSummary};
+use engine::record::{Energies, Event, Frame, RecordingHeader, ResponseHistory, RunSummary};
 
 pub use cache::FrameCache;
 pub use interpolate::{Bracket, bracket, interpolate_poses};
@@ -59,6 +59,11 @@ pub trait FrameSource: Send {
         &[]
     }
     fn summary(&self) -> Option<&RunSummary> {
+        None
+    }
+    /// Response histories (drifts, base shear) of the frames held so far;
+    /// `None` where the source keeps none (a live run, an older recording).
+    fn response(&self) -> Option<&ResponseHistory> {
         None
     }
     /// Picks up frames that arrived since the last call; `Ok(true)` if any did.
@@ -129,6 +134,11 @@ impl FrameStore {
 
     pub fn summary(&self) -> Option<&RunSummary> {
         self.source.summary()
+    }
+
+    /// Response histories for the plots, `None` where the source has none.
+    pub fn response(&self) -> Option<&ResponseHistory> {
+        self.source.response()
     }
 
     pub fn is_growing(&self) -> bool {
@@ -274,6 +284,11 @@ pub(crate) mod tests {
             Err(StoreError::TimeOutOfRange { .. })
         ));
         assert!(s.snapshot(f64::NAN).is_err());
+    }
+
+    #[test]
+    fn a_source_without_histories_has_no_response() {
+        assert!(store().response().is_none());
     }
 
     #[test]

@@ -4,7 +4,9 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use engine::record::{Energies, Event, Frame, Recording, RecordingHeader, RunSummary};
+use engine::record::{
+    Energies, Event, Frame, Recording, RecordingHeader, ResponseHistory, RunSummary,
+};
 
 use super::{FrameSource, FrameStore, StoreError};
 
@@ -13,6 +15,8 @@ pub struct RecordingSource {
     energies: Vec<Energies>,
     events: Vec<Event>,
     summary: Option<RunSummary>,
+    /// `None` for a recording written before response histories existed.
+    response: Option<ResponseHistory>,
     follow: bool,
 }
 
@@ -27,6 +31,7 @@ impl RecordingSource {
             energies: Vec::new(),
             events: Vec::new(),
             summary: None,
+            response: None,
             recording,
             follow,
         };
@@ -38,6 +43,7 @@ impl RecordingSource {
         self.energies = self.recording.energies_all()?;
         self.events = self.recording.events()?;
         self.summary = self.recording.summary();
+        self.response = self.recording.response()?;
         Ok(())
     }
 }
@@ -72,6 +78,10 @@ impl FrameSource for RecordingSource {
 
     fn summary(&self) -> Option<&RunSummary> {
         self.summary.as_ref()
+    }
+
+    fn response(&self) -> Option<&ResponseHistory> {
+        self.response.as_ref()
     }
 
     fn refresh(&mut self) -> Result<bool, StoreError> {
