@@ -99,3 +99,76 @@ fn time_plot(
         state.time.scrub(p.x, Some((start, end)));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use engine::record::{FrameSink, Recorder, ResponseSample, RunStatus, RunSummary};
+
+    use super::*;
+    use crate::store::{FrameStore, MemorySource, open_recording};
+
+    /// Runs two egui frames of the whole window layout over `store` without a
+    /// renderer; returns the state afterwards.
+    fn draw(store: FrameStore) -> ViewerState {
+        let mut state = ViewerState::new(store, None, false);
+        state.update(0.0, 1.5);
+        let ctx = egui::Context::default();
+        for _ in 0..2 {
+            let input = egui::RawInput {
+                screen_rect: Some(egui::Rect::from_min_size(
+                    egui::Pos2::ZERO,
+                    egui::vec2(1600.0, 900.0),
+                )),
+                ..Default::default()
+            };
+            let mut output = ctx.run_ui(input, |ui| {
+                super::super::ui::draw(ui, &mut state);
+            });
+            output.textures_delta.clear();
+        }
+        state
+    }
+
+    #[test]
+    fn the_window_draws_with_and_without_response_histories() {
+        let header = crate::synthetic::building(1, 3, 1);
+        let frames = crate::synthetic::collapse(&header, 4, 0.8);
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("run.h5");
+        let storeys = engine::metrics::Levels::of_model(&header.model)
+            .storey_heights()
+            .len();
+        let mut rec: Box<dyn FrameSink> = Box::new(Recorder::create(&path, &header).unwrap());
+        for (k, f) in frames.iter().enumerate() {
+            rec.response(&ResponseSample {
+                time: f.time,
+                floor_displacement: vec![[0.0; 2]; storeys],
+                drift_ratio: vec![[1e-3 * k as f64, 0.0]; storeys],
+                base_shear: [1e3 * k as f64, 0.0],
+                ..ResponseSample::default()
+            })
+            .unwrap();
+            rec.frame(f.clone()).unwrap();
+        }
+        rec.finish(&RunSummary {
+            status: RunStatus::Completed,
+            steps: 4,
+            wall_seconds: 0.0,
+            time_step: 1e-4,
+            end_time: frames.last().unwrap().time,
+            broken_springs: 0,
+            separations: 0,
+            energy_error: 0.0,
+            stages: Vec::new(),
+            metrics: Vec::new(),
+            debris: None,
+        })
+        .unwrap();
+        let with = draw(open_recording(&path, false).unwrap());
+        assert!(with.store.response().is_some());
+        assert!(with.message.is_none(), "{:?}", with.message);
+        let without = draw(FrameStore::new(Box::new(MemorySource::new(header, frames))));
+        assert!(without.store.response().is_none());
+        assert!(without.message.is_none(), "{:?}", without.message);
+    }
+}
