@@ -181,8 +181,20 @@ impl FrameStore {
     /// (positions linearly, orientations by slerp), discrete states from the earlier.
     pub fn snapshot(&mut self, time: f64) -> Result<Snapshot, StoreError> {
         let (start, end) = self.time_range().ok_or(StoreError::NoFrames)?;
+        // Frames are taken at the step nearest each output instant, so the
+        // first and last may sit a fraction of a step inside the instants a
+        // user asks for (7.99997 s for an 8 s run): those instants are in range.
+        let interval = self.header().output_interval;
+        let instant = |t: f64| {
+            if interval > 0.0 && interval.is_finite() {
+                (t / interval).round() * interval
+            } else {
+                t
+            }
+        };
         let slack = 1e-9 * end.abs().max(start.abs()).max(1.0);
-        if !time.is_finite() || time < start - slack || time > end + slack {
+        let (lo, hi) = (start.min(instant(start)), end.max(instant(end)));
+        if !time.is_finite() || time < lo - slack || time > hi + slack {
             return Err(StoreError::TimeOutOfRange { time, start, end });
         }
         let time = time.clamp(start, end);
@@ -270,6 +282,23 @@ pub(crate) mod tests {
         let end = s.snapshot(1.0).unwrap();
         assert_eq!(end.positions[0][0], 2.0);
         assert_eq!(end.frame_index, 1);
+    }
+
+    #[test]
+    fn the_output_instant_nearest_the_last_frame_is_in_range() {
+        // Every 0.1 s at a step that does not divide it: the last frame of a
+        // 0.3 s run sits a fraction of a step before 0.3 s.
+        let frames = vec![
+            frame(0.0, vec![[0.0, 0.0, 1.0]]),
+            frame(0.09997, vec![[1.0, 0.0, 1.0]]),
+            frame(0.20001, vec![[2.0, 0.0, 1.0]]),
+            frame(0.29998, vec![[3.0, 0.0, 1.0]]),
+        ];
+        let mut s = FrameStore::new(Box::new(MemorySource::new(header(1), frames)));
+        let snap = s.snapshot(0.3).unwrap();
+        assert_eq!(snap.time, 0.29998);
+        assert_eq!(snap.positions[0][0], 3.0);
+        assert!(s.snapshot(0.31).is_err());
     }
 
     #[test]
