@@ -30,7 +30,7 @@ fn every_bundled_scene_builds_the_stages_it_calls_for() {
         assert_eq!(has("events"), !scene.events.is_empty(), "{who}: {names:?}");
         assert_eq!(has("gravity"), scene.effects.gravity, "{who}: {names:?}");
         for _ in 0..20 {
-            sim.step().unwrap_or_else(|e| panic!("{who}: {}", e.0));
+            sim.step().unwrap_or_else(|e| panic!("{who}: {e}"));
         }
     }
 }

@@ -1,4 +1,4 @@
-//! Elastic cantilever column against beam theory including shear (DESIGN §7).
+//! Elastic cantilever column against beam theory including shear (docs/validation.md).
 
 mod common;
 

@@ -1,5 +1,5 @@
 //! Energy balance of an undamped free vibration and stability at the estimated
-//! critical step (DESIGN §3.4, §7).
+//! critical step (docs/ARCHITECTURE.md, "The step"; docs/validation.md).
 
 mod common;
 

@@ -1,5 +1,5 @@
 //! With damping off, a frame whose ground-storey columns are all removed falls
-//! to the ground in sqrt(2h/g) (DESIGN §7; issue: within 3 %).
+//! to the ground in sqrt(2h/g) (docs/validation.md: within 3 %).
 
 use engine::study::{Settings, free_fall};
 

@@ -1,4 +1,4 @@
-//! Hard cases that must stay numerically stable (DESIGN §7, issue 5 item 5):
+//! Hard cases that must stay numerically stable (docs/validation.md, "Hard-case stability suite"):
 //! each asserts that the state stays finite, that the energy never rises above
 //! what was put in, and the physical outcome.
 

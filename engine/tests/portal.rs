@@ -1,4 +1,4 @@
-//! A portal frame settles to static equilibrium under gravity (DESIGN §7).
+//! A portal frame settles to static equilibrium under gravity (docs/validation.md).
 
 mod common;
 

@@ -1,6 +1,6 @@
 //! `viewer`: draws rubble runs, live or recorded, in a window or off-screen to PNG.
 //!
-//! Immediate mode (DESIGN §6): every displayed frame asks the [`store::FrameStore`]
+//! Immediate mode (docs/ARCHITECTURE.md, "The viewer"): every displayed frame asks the [`store::FrameStore`]
 //! for the state at the time cursor and draws it. The store is filled by a live engine
 //! thread through a channel or by a recording read lazily from disk; the renderer and
 //! the UI do not know which.

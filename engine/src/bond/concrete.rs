@@ -1,4 +1,4 @@
-//! Li's concrete spring (paper Fig. 5, eqs 2–8; DESIGN §3.3).
+//! Li's concrete spring (paper Fig. 5, eqs 2–8; docs/spring-laws.md).
 //!
 //! Compression envelope: Popovics' curve from the origin with initial slope
 //! `K_co` to the peak `(d_cy, p_cy)` (it is Hognestad's parabola when
@@ -45,7 +45,7 @@ pub struct ConcreteHistory {
 }
 
 /// Residual compression force of the descending branch at `d_cu`, as a
-/// fraction of `p_cy` (DESIGN §3.3 default).
+/// fraction of `p_cy` (docs/spring-laws.md).
 pub const RESIDUAL_AT_CRUSHING: f64 = 0.2;
 
 impl ConcreteLaw {
@@ -101,12 +101,6 @@ impl ConcreteLaw {
         }
     }
 
-    /// Compression deformation at which the unloading line from `d_cmax` reaches
-    /// zero force: the crack stays open below it.
-    pub fn closing_deformation(&self, h: &ConcreteHistory) -> f64 {
-        h.closing
-    }
-
     /// Force for normal deformation `d` (positive = tension), updating the history
     /// and the state. Returns the force (positive = tension) and the elastic energy
     /// stored now.
@@ -153,7 +147,7 @@ mod tests {
     use super::*;
     use crate::scene::ConcreteMaterial;
 
-    /// C30 as in DESIGN §8, in SI.
+    /// C30 as in docs/ARCHITECTURE.md, "The reference problems", in SI.
     fn c30() -> ConcreteMaterial {
         ConcreteMaterial {
             fc: 20.1e6,

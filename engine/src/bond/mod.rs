@@ -4,10 +4,12 @@
 //! `d[0]` normal (positive = tension), `d[1..3]` shear in the plane. Forces are
 //! positive in tension.
 
+pub mod buckling;
 pub mod concrete;
 pub mod shear;
 pub mod steel;
 
+pub use buckling::BucklingLaw;
 pub use concrete::{ConcreteHistory, ConcreteLaw};
 pub use shear::{ShearHistory, ShearLaw};
 pub use steel::{SteelHistory, SteelLaw};

@@ -1,4 +1,4 @@
-//! Shear of a spring: elastic with a slip cap (DESIGN §3.3). Concrete lattices
+//! Shear of a spring: elastic with a slip cap (docs/spring-laws.md). Concrete lattices
 //! cap at Mohr–Coulomb `c A + μ max(0, −F_n)` (friction only once cracked); bars
 //! act as dowels capped at `f_y A / √3`. The cap is a return mapping on the slip.
 

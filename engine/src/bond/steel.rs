@@ -1,6 +1,8 @@
 //! Reinforcement spring: bilinear kinematic hardening, elastic unloading, fracture
-//! at `ε_su` in tension (DESIGN §3.3 defaults).
+//! at `ε_su` in tension (docs/spring-laws.md); optionally buckling in
+//! compression once the cover has crushed ([`super::buckling`]).
 
+use super::buckling::BucklingLaw;
 use crate::record::SpringState;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -14,6 +16,9 @@ pub struct SteelLaw {
     pub h: f64,
     /// Fracture deformation `ε_su l_r` \[m\] (tension).
     pub d_su: f64,
+    /// Buckling after cover crushing (`[effects] bar_buckling`); `None`: the
+    /// bar keeps the bilinear law in compression.
+    pub buckling: Option<BucklingLaw>,
 }
 
 /// Plastic state of a bar.
@@ -23,6 +28,8 @@ pub struct SteelHistory {
     pub d_p: f64,
     /// Back force (centre of the elastic range) \[N\].
     pub back: f64,
+    /// The cover concrete at the bar has crushed (only with buckling).
+    pub cover_crushed: bool,
 }
 
 impl SteelLaw {
@@ -34,6 +41,15 @@ impl SteelLaw {
             p_y: material.fy * area,
             h: b * k0 / (1.0 - b),
             d_su: material.eps_su * l_r,
+            buckling: None,
+        }
+    }
+
+    /// The same bar, buckling by `law` once its cover has crushed.
+    pub fn with_buckling(self, law: BucklingLaw) -> Self {
+        SteelLaw {
+            buckling: Some(law),
+            ..self
         }
     }
 
@@ -54,6 +70,9 @@ impl SteelLaw {
             hist.back += self.h * dl;
             f = self.k0 * (d - hist.d_p);
             *state = SpringState::Yielded;
+        }
+        if let Some(b) = &self.buckling {
+            f = b.limit(self, d, f, hist);
         }
         (f, 0.5 * f * (d - hist.d_p))
     }

@@ -1,4 +1,4 @@
-//! Broad phase: a hashed uniform grid over world AABBs (DESIGN §3.5).
+//! Broad phase: a hashed uniform grid over world AABBs (docs/contact-and-ground-motion.md).
 //!
 //! Sweep-and-prune along one axis degrades to O(n²) once debris spreads over a plan
 //! (every block of a strip overlaps along x), so the broad phase hashes AABBs into
@@ -70,31 +70,26 @@ impl BroadPhase {
         self.large.clear();
         self.is_large.clear();
         self.is_large.resize(aabbs.len(), false);
-
-        // Cell size: the largest box, but no more than four times the mean, so one
-        // long member does not coarsen the grid for all the debris.
-        let (mut sum, mut count, mut largest) = (0.0, 0usize, 0.0f64);
-        for (i, b) in aabbs.iter().enumerate() {
-            if include(i) {
-                let e = b.extent();
-                sum += e;
-                count += 1;
-                largest = largest.max(e);
-            }
-        }
-        if count < 2 {
+        let Some(cell) = cell_size(aabbs, &include) else {
             return;
-        }
-        let cell = largest.min(4.0 * sum / count as f64).max(1e-6);
+        };
         let inv = 1.0 / cell;
-        let coord = |x: f64| (x * inv).floor() as i64;
+        self.bin(aabbs, &include, inv);
+        let n_slots = self.sort_by_slot();
+        self.bucket_pairs(aabbs, inv, n_slots, &accept, pairs);
+        self.large_pairs(aabbs, &include, &accept, pairs);
+        pairs.sort_unstable();
+    }
 
+    /// An entry per cell each included box covers; boxes over more than
+    /// [`MAX_CELLS_PER_OBJECT`] cells go to the large list instead.
+    fn bin(&mut self, aabbs: &[Aabb], include: &impl Fn(usize) -> bool, inv: f64) {
         for (i, b) in aabbs.iter().enumerate() {
             if !include(i) {
                 continue;
             }
-            let lo = [coord(b.min.x), coord(b.min.y), coord(b.min.z)];
-            let hi = [coord(b.max.x), coord(b.max.y), coord(b.max.z)];
+            let lo = cell_of(&b.min, inv);
+            let hi = cell_of(&b.max, inv);
             let span = (hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
             if span > MAX_CELLS_PER_OBJECT {
                 self.large.push(i as u32);
@@ -112,8 +107,11 @@ impl BroadPhase {
                 }
             }
         }
+    }
 
-        // Counting sort of the entries by hash slot.
+    /// Counting sort of the entries by hash slot into `sorted`, with `starts`
+    /// the first entry of each slot; returns the number of slots.
+    fn sort_by_slot(&mut self) -> usize {
         let n_slots = (2 * self.entries.len()).next_power_of_two().max(16);
         let mask = n_slots as u64 - 1;
         self.starts.clear();
@@ -145,7 +143,19 @@ impl BroadPhase {
             self.starts[s] = self.starts[s - 1];
         }
         self.starts[0] = 0;
+        n_slots
+    }
 
+    /// Pairs of boxes sharing a cell, each pair once: in the cell that holds
+    /// the lower corner of their overlap.
+    fn bucket_pairs(
+        &self,
+        aabbs: &[Aabb],
+        inv: f64,
+        n_slots: usize,
+        accept: &impl Fn(usize, usize) -> bool,
+        pairs: &mut Vec<(u32, u32)>,
+    ) {
         for s in 0..n_slots {
             let (a, b) = (self.starts[s] as usize, self.starts[s + 1] as usize);
             if b - a < 2 {
@@ -162,9 +172,7 @@ impl BroadPhase {
                     if !ba.overlaps(bb) {
                         continue;
                     }
-                    let corner = ba.min.sup(&bb.min);
-                    let owner = [coord(corner.x), coord(corner.y), coord(corner.z)];
-                    if owner != ea.cell {
+                    if cell_of(&ba.min.sup(&bb.min), inv) != ea.cell {
                         continue;
                     }
                     let (i, j) = (i.min(j), i.max(j));
@@ -174,7 +182,16 @@ impl BroadPhase {
                 }
             }
         }
+    }
 
+    /// Pairs of a large box with every other included box it overlaps.
+    fn large_pairs(
+        &self,
+        aabbs: &[Aabb],
+        include: &impl Fn(usize) -> bool,
+        accept: &impl Fn(usize, usize) -> bool,
+        pairs: &mut Vec<(u32, u32)>,
+    ) {
         for &l in &self.large {
             let l = l as usize;
             for (i, b) in aabbs.iter().enumerate() {
@@ -190,8 +207,29 @@ impl BroadPhase {
                 }
             }
         }
-        pairs.sort_unstable();
     }
+}
+
+/// Cell size: the largest included box, but no more than four times the
+/// mean, so one long member does not coarsen the grid for all the debris;
+/// `None` with fewer than two boxes.
+fn cell_size(aabbs: &[Aabb], include: &impl Fn(usize) -> bool) -> Option<f64> {
+    let (mut sum, mut count, mut largest) = (0.0, 0usize, 0.0f64);
+    for (i, b) in aabbs.iter().enumerate() {
+        if include(i) {
+            let e = b.extent();
+            sum += e;
+            count += 1;
+            largest = largest.max(e);
+        }
+    }
+    (count >= 2).then(|| largest.min(4.0 * sum / count as f64).max(1e-6))
+}
+
+/// The grid cell holding point `p`, for cells of size `1 / inv`.
+fn cell_of(p: &Vector3<f64>, inv: f64) -> [i64; 3] {
+    let coord = |x: f64| (x * inv).floor() as i64;
+    [coord(p.x), coord(p.y), coord(p.z)]
 }
 
 /// Cell hash, finished with the splitmix64 mixer: the low bits taken by the mask

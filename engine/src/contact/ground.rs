@@ -3,7 +3,7 @@
 use nalgebra::Vector3;
 
 /// Ground plane `z = height`, moving with `velocity` (the foundation's motion in an
-/// earthquake, DESIGN §3.6). Its normal is +z.
+/// earthquake, docs/contact-and-ground-motion.md). Its normal is +z.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GroundPlane {
     pub height: f64,

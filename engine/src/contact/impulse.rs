@@ -1,6 +1,6 @@
 //! The impulse solve of one island: successive impacts with Newton restitution and
 //! Coulomb friction, then a position correction that adds no kinetic energy
-//! (DESIGN §3.5).
+//! (docs/contact-and-ground-motion.md).
 //!
 //! Velocities are those the next drift will use: `w = v + ½Δt M⁻¹F` (velocity Verlet
 //! applies the first half-kick of the next step before it drifts), so a resting

@@ -1,5 +1,5 @@
 //! Contact and impact between blocks that share no interface, and with the ground
-//! (DESIGN §3.5): a hashed-grid broad phase, parry's cuboid manifolds, and an impulse
+//! (docs/contact-and-ground-motion.md): a hashed-grid broad phase, parry's cuboid manifolds, and an impulse
 //! solve with the successive impact hypothesis, velocity-dependent restitution and
 //! Coulomb friction, plus a position correction that adds no energy.
 

@@ -1,4 +1,4 @@
-//! Narrow phase: contact points of cuboid–cuboid and cuboid–ground pairs (DESIGN §3.5).
+//! Narrow phase: contact points of cuboid–cuboid and cuboid–ground pairs (docs/contact-and-ground-motion.md).
 //!
 //! Cuboid–cuboid uses parry's separating-axis test and polygonal-feature clipping,
 //! which give vertex–face, edge–edge and face–face manifolds. We call its pieces

@@ -1,4 +1,4 @@
-//! Which block pairs contact detection may test (DESIGN §3.5: only blocks that share
+//! Which block pairs contact detection may test (docs/contact-and-ground-motion.md: only blocks that share
 //! no interface). Bonded neighbours are held by their springs and never tested; the
 //! pipeline calls [`PairFilter::separate`] when an interface loses its last spring.
 //!

@@ -1,4 +1,4 @@
-//! Contact and impact parameters (DESIGN §3.5): one `Copy` struct with documented defaults.
+//! Contact and impact parameters (docs/contact-and-ground-motion.md): one `Copy` struct with documented defaults.
 
 /// Coefficient of restitution as a function of the pre-impact approach speed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -6,7 +6,7 @@ pub enum RestitutionLaw {
     /// The same coefficient at every speed.
     Constant(f64),
     /// Concrete on concrete: `e(v) = clamp(e_ref (v / v_ref)^(−k), e_min, e_max)`;
-    /// e falls with impact speed, as concrete drop tests show (DESIGN §3.5).
+    /// e falls with impact speed, as concrete drop tests show (docs/contact-and-ground-motion.md).
     Concrete {
         e_ref: f64,
         v_ref: f64,

@@ -1,5 +1,5 @@
 //! The contact stage: broad phase, narrow phase, impulse solve and position
-//! correction over a [`BlockSet`] (DESIGN §3.5).
+//! correction over a [`BlockSet`] (docs/contact-and-ground-motion.md).
 //!
 //! Call [`ContactSolver::step`] right after the second half-kick of velocity Verlet,
 //! while `force`/`torque` still hold the forces of the step just finished (the next
@@ -489,7 +489,8 @@ impl ContactSolver {
         stats.islands = islands;
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// The constraints of pair `k`'s contact points: Jacobian rows, starting
+    /// velocities and each point's target (impact, speculative or resting).
     fn pair_constraints_for(
         &mut self,
         k: usize,
@@ -519,12 +520,12 @@ impl ContactSolver {
             .min()
             .min(blk1.map_or(f64::INFINITY, |b| blocks.half_extents[b].min()));
         let allowed = p.max_penetration_fraction * thinnest;
+        let held = self.held[blk2] || blk1.is_some_and(|b| self.held[b]);
         let zero = Vector3::zeros();
 
         for rc in &self.raw[k * MAX_POINTS..k * MAX_POINTS + self.raw_count[k] as usize] {
             stats.max_penetration = stats.max_penetration.max(-rc.gap);
             let (t1, t2) = tangents(&rc.normal);
-            let dirs = [rc.normal, t1, t2];
             // Arms, static velocities, inverse masses/inertias, half-kicks.
             let side = |blk: Option<usize>, body: u32| match blk {
                 None => (zero, ground.velocity, None),
@@ -539,39 +540,7 @@ impl ContactSolver {
             };
             let (r1, vs1, sb1) = side(blk1, b1);
             let (r2, vs2, sb2) = side(Some(blk2), b2);
-            let mut rows = [Row::default(); 3];
-            for (row, d) in rows.iter_mut().zip(dirs) {
-                let ang1 = r1.cross(&d);
-                let ang2 = r2.cross(&d);
-                let (iang1, m1, off1) = sb1.map_or((zero, 0.0, 0.0), |b| {
-                    (
-                        b.inv_inertia * ang1,
-                        b.inv_mass,
-                        d.dot(&b.kick_v) + ang1.dot(&b.kick_w),
-                    )
-                });
-                let (iang2, m2, off2) = sb2.map_or((zero, 0.0, 0.0), |b| {
-                    (
-                        b.inv_inertia * ang2,
-                        b.inv_mass,
-                        d.dot(&b.kick_v) + ang2.dot(&b.kick_w),
-                    )
-                });
-                let kk = m1 + m2 + ang1.dot(&iang1) + ang2.dot(&iang2);
-                *row = Row {
-                    dir: d,
-                    ang1,
-                    ang2,
-                    iang1,
-                    iang2,
-                    k: kk,
-                    inv_k: if kk > 0.0 { 1.0 / kk } else { 0.0 },
-                    impulse: 0.0,
-                    stat: d.dot(&(vs2 - vs1)),
-                    offset: off2 - off1,
-                    u_start: 0.0,
-                };
-            }
+            let rows = jacobian_rows([rc.normal, t1, t2], (r1, vs1, sb1), (r2, vs2, sb2));
             let mut c = Constraint {
                 b1,
                 b2,
@@ -581,62 +550,23 @@ impl ContactSolver {
                 local2: blocks.rotation[blk2].transpose() * r2,
                 ..Default::default()
             };
-            for r in &mut c.rows {
-                let mut u = r.stat;
-                if let Some(b) = sb2 {
-                    u += r.dir.dot(&b.v) + r.ang2.dot(&b.w);
-                }
-                if let Some(b) = sb1 {
-                    u -= r.dir.dot(&b.v) + r.ang1.dot(&b.w);
-                }
-                r.u_start = u;
-            }
-            let held = self.held[blk2] || blk1.is_some_and(|b| self.held[b]);
-            let u0 = c.rows[0].u_start;
-            let approach = (-u0).max(0.0);
-            c.approach = approach;
-            let gap = rc.gap;
-            let moving = approach > p.resting_speed;
-            if moving {
-                let e = p.restitution.coefficient(approach);
-                let predicted = approach * dt - gap;
-                if gap <= 0.0 {
-                    // Impact found after it happened: Newton restitution on the
-                    // pre-impact approach speed, and the correction reflects the
-                    // penetration, putting the block where the bounce would have.
-                    c.impact = true;
-                    c.target = e * approach;
-                    if !held {
-                        c.depth_target = (1.0 + e) * (-gap);
-                    }
-                } else if predicted > allowed {
-                    // Fast approach that would pass too deep: the impact happens now,
-                    // a little early, rather than tunnelling.
-                    c.impact = true;
-                    c.target = e * approach;
-                } else {
-                    // Touches next step at a shallow depth: left to that step, so the
-                    // impact keeps its speed.
-                    continue;
-                }
-                stats.impacts += 1;
-            } else if gap > 0.0 {
-                // Speculative: may close the gap, not pass it.
-                c.target = -gap / dt;
-            } else {
-                c.target = 0.0;
-                if !held {
-                    c.depth_target = p.correction * (-gap - p.slop).max(0.0);
-                }
-                if p.warm_start > 0.0 {
-                    let tolerance = 0.1 * blocks.half_extents[blk2].min();
-                    if let Some(w) = self.cache.find(key, &c.local2, tolerance) {
-                        let s = p.warm_start;
-                        c.rows[0].impulse = s * self.cache.normal[w];
-                        c.rows[1].impulse = s * self.cache.tangent[w].dot(&t1);
-                        c.rows[2].impulse = s * self.cache.tangent[w].dot(&t2);
+            start_velocities(&mut c, sb1, sb2);
+            let target = Target { dt, allowed, held };
+            match target.set(&mut c, p) {
+                Approach::Later => continue,
+                Approach::Impact => stats.impacts += 1,
+                Approach::Resting => {
+                    if p.warm_start > 0.0 {
+                        let tolerance = 0.1 * blocks.half_extents[blk2].min();
+                        if let Some(w) = self.cache.find(key, &c.local2, tolerance) {
+                            let s = p.warm_start;
+                            c.rows[0].impulse = s * self.cache.normal[w];
+                            c.rows[1].impulse = s * self.cache.tangent[w].dot(&t1);
+                            c.rows[2].impulse = s * self.cache.tangent[w].dot(&t2);
+                        }
                     }
                 }
+                Approach::Speculative => {}
             }
             self.constraints.push(c);
         }
@@ -855,6 +785,128 @@ impl ContactSolver {
             }
         }
         std::mem::swap(&mut self.cache, &mut self.next_cache);
+    }
+}
+
+/// One side of a contact point: arm from the block centre, the velocity of a
+/// static side, and the solver body of a dynamic one.
+type Side<'a> = (Vector3<f64>, Vector3<f64>, Option<&'a SolverBody>);
+
+/// The normal and two tangent rows of a contact point between two sides.
+fn jacobian_rows(dirs: [Vector3<f64>; 3], one: Side<'_>, two: Side<'_>) -> [Row; 3] {
+    let zero = Vector3::zeros();
+    let ((r1, vs1, sb1), (r2, vs2, sb2)) = (one, two);
+    let mut rows = [Row::default(); 3];
+    for (row, d) in rows.iter_mut().zip(dirs) {
+        let ang1 = r1.cross(&d);
+        let ang2 = r2.cross(&d);
+        let (iang1, m1, off1) = sb1.map_or((zero, 0.0, 0.0), |b| {
+            (
+                b.inv_inertia * ang1,
+                b.inv_mass,
+                d.dot(&b.kick_v) + ang1.dot(&b.kick_w),
+            )
+        });
+        let (iang2, m2, off2) = sb2.map_or((zero, 0.0, 0.0), |b| {
+            (
+                b.inv_inertia * ang2,
+                b.inv_mass,
+                d.dot(&b.kick_v) + ang2.dot(&b.kick_w),
+            )
+        });
+        let kk = m1 + m2 + ang1.dot(&iang1) + ang2.dot(&iang2);
+        *row = Row {
+            dir: d,
+            ang1,
+            ang2,
+            iang1,
+            iang2,
+            k: kk,
+            inv_k: if kk > 0.0 { 1.0 / kk } else { 0.0 },
+            impulse: 0.0,
+            stat: d.dot(&(vs2 - vs1)),
+            offset: off2 - off1,
+            u_start: 0.0,
+        };
+    }
+    rows
+}
+
+/// Relative velocity along each row at the start of the solve.
+fn start_velocities(c: &mut Constraint, sb1: Option<&SolverBody>, sb2: Option<&SolverBody>) {
+    for r in &mut c.rows {
+        let mut u = r.stat;
+        if let Some(b) = sb2 {
+            u += r.dir.dot(&b.v) + r.ang2.dot(&b.w);
+        }
+        if let Some(b) = sb1 {
+            u -= r.dir.dot(&b.v) + r.ang1.dot(&b.w);
+        }
+        r.u_start = u;
+    }
+}
+
+/// What a contact point's approach calls for.
+enum Approach {
+    /// Touches next step at a shallow depth: left to that step.
+    Later,
+    /// An impact now.
+    Impact,
+    /// Open and closing slowly: may close the gap, not pass it.
+    Speculative,
+    /// In contact at rest: hold, correct the depth, warm-start.
+    Resting,
+}
+
+/// The step's figures a contact point's target depends on.
+struct Target {
+    dt: f64,
+    /// Deepest penetration a step may leave \[m\].
+    allowed: f64,
+    /// One of the blocks is held by its springs (no depth correction).
+    held: bool,
+}
+
+impl Target {
+    /// Sets the target normal velocity (and depth correction) of `c`.
+    fn set(&self, c: &mut Constraint, p: &ContactParams) -> Approach {
+        let u0 = c.rows[0].u_start;
+        let approach = (-u0).max(0.0);
+        c.approach = approach;
+        let gap = c.gap;
+        if approach > p.resting_speed {
+            let e = p.restitution.coefficient(approach);
+            let predicted = approach * self.dt - gap;
+            if gap <= 0.0 {
+                // Impact found after it happened: Newton restitution on the
+                // pre-impact approach speed, and the correction reflects the
+                // penetration, putting the block where the bounce would have.
+                c.impact = true;
+                c.target = e * approach;
+                if !self.held {
+                    c.depth_target = (1.0 + e) * (-gap);
+                }
+            } else if predicted > self.allowed {
+                // Fast approach that would pass too deep: the impact happens now,
+                // a little early, rather than tunnelling.
+                c.impact = true;
+                c.target = e * approach;
+            } else {
+                // Touches next step at a shallow depth: left to that step, so the
+                // impact keeps its speed.
+                return Approach::Later;
+            }
+            Approach::Impact
+        } else if gap > 0.0 {
+            c.target = -gap / self.dt;
+            Approach::Speculative
+        } else {
+            c.target = 0.0;
+            if !self.held {
+                c.depth_target = p.correction * (-gap - p.slop).max(0.0);
+            }
+            Approach::Resting
+        }
     }
 }
 

@@ -28,11 +28,6 @@ pub struct VerletList {
 }
 
 impl VerletList {
-    /// Forgets the list: the next call rebuilds it (blocks added, teleported).
-    pub fn invalidate(&mut self) {
-        self.valid = false;
-    }
-
     /// The candidate pairs for this step: every pair `(i, j)`, `i < j`, whose
     /// current boxes `aabbs` (each grown by its block's travel in a step, `travel`)
     /// may overlap, among the blocks with `include` (fixed between rebuilds: it may

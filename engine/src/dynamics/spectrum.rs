@@ -171,9 +171,4 @@ impl Stiffness {
         }
         lambda
     }
-
-    /// Verlet's critical step `2 / ω_max` of the undamped model \[s\].
-    pub fn critical_step(&self, tol: f64, max_iter: usize) -> f64 {
-        2.0 / self.largest_eigenvalue(tol, max_iter).sqrt()
-    }
 }

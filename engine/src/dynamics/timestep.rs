@@ -1,4 +1,4 @@
-//! Critical time step of the explicit integration (DESIGN §3.4).
+//! Critical time step of the explicit integration (docs/ARCHITECTURE.md, "The step").
 //!
 //! For each block, the 6 x 6 stiffness of its springs (neighbours held fixed) is
 //! mass-normalised and its largest eigenvalue `λ_b` found. An interface's

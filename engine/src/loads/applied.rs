@@ -33,7 +33,7 @@ pub fn build(g: &GroundMotionSpec) -> Result<Built, SceneError> {
             } else {
                 key
             };
-            input.origin(at).error(e.to_string())
+            input.origin(at).record_error(&e)
         })?;
         let peak_g = r.peak() / STANDARD_GRAVITY;
         if peak_g > MAX_PLAUSIBLE_PGA_G && !allow {
@@ -79,7 +79,7 @@ pub fn build(g: &GroundMotionSpec) -> Result<Built, SceneError> {
             .collect();
         // Rest is given in scene time; the record is stretched by `time_scale`.
         records = protocol(&records, &g.levels, g.rest / g.time_scale)
-            .map_err(|e| input.origin("rest_s").error(e.to_string()))?;
+            .map_err(|e| input.origin("rest_s").record_error(&e))?;
         scales
     };
     let options = GroundMotionOptions {
@@ -88,7 +88,7 @@ pub fn build(g: &GroundMotionSpec) -> Result<Built, SceneError> {
         time_scale: g.time_scale,
         ..Default::default()
     };
-    let motion = GroundMotion::new(&records, options).map_err(|e| g.origin.error(e.to_string()))?;
+    let motion = GroundMotion::new(&records, options).map_err(|e| g.origin.record_error(&e))?;
     let peak = motion.peak_acceleration() / STANDARD_GRAVITY;
     let strongest = peak.max();
     if strongest > MAX_PLAUSIBLE_PGA_G && !allow {

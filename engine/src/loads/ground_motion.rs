@@ -19,23 +19,8 @@ pub use super::record::{
 };
 pub use super::record_error::GroundMotionError;
 
-/// World axis a component acts along.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Axis {
-    X,
-    Y,
-    Z,
-}
-
-impl Axis {
-    fn index(self) -> usize {
-        match self {
-            Axis::X => 0,
-            Axis::Y => 1,
-            Axis::Z => 2,
-        }
-    }
-}
+/// World axis a component acts along (the model's axes).
+pub use crate::model::build::Axis;
 
 /// Baseline correction of the integrated motion.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -283,14 +268,6 @@ impl GroundMotion {
             components[axis.index()] = Some(c);
         }
         Ok(GroundMotion { components, scale })
-    }
-
-    /// Reads a record in any supported layout (see [`AccelerationRecord::read`]).
-    pub fn read_record(
-        path: &Path,
-        input: &RecordInput,
-    ) -> Result<AccelerationRecord, GroundMotionError> {
-        AccelerationRecord::read(path, input)
     }
 
     /// Reads `.AT2` files (one per axis) with the given options.

@@ -14,7 +14,7 @@ use super::record_error::GroundMotionError;
 use super::{at2, columns};
 
 /// Standard gravity [m/s²], the unit "g" of the records.
-pub const STANDARD_GRAVITY: f64 = 9.80665;
+pub const STANDARD_GRAVITY: f64 = crate::scene::G;
 
 /// Most samples one record (or one component of a shaking-table protocol) may
 /// hold: 1 000 000, e.g. 200 s at 5 kHz, far beyond any strong-motion record.
@@ -171,15 +171,6 @@ impl AccelerationRecord {
     /// Parses the text of an `.AT2` file; `file` names it in errors.
     pub fn parse_at2(text: &str, file: &Path) -> Result<Self, GroundMotionError> {
         at2::parse(text, file, None, None)
-    }
-
-    /// Reads a two-column record `time, acceleration` in `unit`.
-    pub fn from_csv(
-        path: impl AsRef<Path>,
-        unit: AccelerationUnit,
-    ) -> Result<Self, GroundMotionError> {
-        let path = path.as_ref();
-        Self::parse_csv(&read_text(path)?, path, unit)
     }
 
     /// Parses the text of a column record (time/value pairs) in `unit`.

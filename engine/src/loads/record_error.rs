@@ -90,4 +90,30 @@ impl GroundMotionError {
     pub fn is_units(&self) -> bool {
         matches!(self, GroundMotionError::Units { .. })
     }
+
+    /// The record file and line at fault, when the error is about a file.
+    pub fn place(&self) -> Option<crate::scene::RecordPlace> {
+        use GroundMotionError as E;
+        let (file, line) = match self {
+            E::Io { file, .. }
+            | E::FileTooLarge { file, .. }
+            | E::TooShort { file }
+            | E::Record { file, .. } => (file, None),
+            E::MissingHeader { file, line }
+            | E::BadHeader { file, line, .. }
+            | E::NonPositiveDt { file, line, .. }
+            | E::ImplausibleDt { file, line, .. }
+            | E::NotANumber { file, line, .. }
+            | E::CountMismatch { file, line, .. }
+            | E::TooManySamples { file, line, .. }
+            | E::Columns { file, line, .. }
+            | E::UnevenTime { file, line, .. }
+            | E::Units { file, line, .. } => (file, Some(*line)),
+            E::Invalid(_) => return None,
+        };
+        Some(crate::scene::RecordPlace {
+            file: file.clone(),
+            line,
+        })
+    }
 }

@@ -50,7 +50,7 @@ impl BlockSet {
         self.mass.is_empty()
     }
 
-    /// Adds an axis-aligned cuboid at rest. Inertia of a solid cuboid (DESIGN §3.1).
+    /// Adds an axis-aligned cuboid at rest. Inertia of a solid cuboid (docs/ARCHITECTURE.md, "The model").
     pub fn push(
         &mut self,
         centre: Vector3<f64>,
@@ -96,16 +96,6 @@ impl BlockSet {
             &self.angular_momentum[i],
             &self.inv_inertia[i],
         );
-    }
-
-    /// Applies an impulse `j` at world point `p` (velocity-level change).
-    pub fn apply_impulse(&mut self, i: usize, p: Vector3<f64>, j: Vector3<f64>) {
-        if self.kinematic[i] {
-            return;
-        }
-        self.velocity[i] += j * self.inv_mass[i];
-        self.angular_momentum[i] += (p - self.position[i]).cross(&j);
-        self.refresh_angular_velocity(i);
     }
 
     /// Velocity of the material point of block `i` at world point `p`.

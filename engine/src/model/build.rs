@@ -3,7 +3,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::{BlockInfo, Model, lattice};
-use crate::bond::{ConcreteLaw, ShearLaw, SpringLaw, SteelLaw};
+use crate::bond::{BucklingLaw, ConcreteLaw, ShearLaw, SpringLaw, SteelLaw};
 use crate::record::{MemberKind, MemberRecord, SpringKind};
 use crate::scene::{LatticeSpec, Section};
 
@@ -20,6 +20,7 @@ pub fn member_axes(axis: Axis) -> Matrix3<f64> {
     Matrix3::from_columns(&[n, t1, t2])
 }
 
+/// A world axis: a member's direction, a ground-motion component's.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Axis {
     X,
@@ -28,6 +29,7 @@ pub enum Axis {
 }
 
 impl Axis {
+    /// The axis' index in a `Vector3`.
     pub fn index(self) -> usize {
         match self {
             Axis::X => 0,
@@ -44,6 +46,8 @@ pub struct Builder<'a> {
     lattice: LatticeSpec,
     /// Springs of each section, built once: `(kind, local, area, is_core)`.
     layouts: Vec<Vec<(SpringKind, [f64; 2], f64)>>,
+    /// Bars buckle once their cover has crushed (`[effects] bar_buckling`).
+    bar_buckling: bool,
 }
 
 impl<'a> Builder<'a> {
@@ -71,6 +75,34 @@ impl<'a> Builder<'a> {
             sections,
             lattice,
             layouts,
+            bar_buckling: false,
+        }
+    }
+
+    /// Gives the bars the buckling law after cover crushing
+    /// ([`crate::bond::BucklingLaw`]), over their sections' tie spacing.
+    pub fn with_bar_buckling(mut self, on: bool) -> Self {
+        self.bar_buckling = on;
+        self
+    }
+
+    /// The law of a bar of area `area` in section `s` on an interface of
+    /// length `l_r`: bilinear, and buckling when asked for (validation makes
+    /// sure every section then has ties).
+    fn bar_law(&self, s: &Section, area: f64, l_r: f64) -> SteelLaw {
+        let law = SteelLaw::new(&s.steel, area, l_r);
+        match (self.bar_buckling, s.stirrups) {
+            (true, Some(ties)) => {
+                let diameter = (4.0 * area / std::f64::consts::PI).sqrt();
+                law.with_buckling(BucklingLaw::new(
+                    &s.steel,
+                    &s.concrete,
+                    diameter,
+                    ties.spacing,
+                    l_r,
+                ))
+            }
+            _ => law,
         }
     }
 
@@ -130,7 +162,7 @@ impl<'a> Builder<'a> {
                         },
                     },
                     SpringKind::Steel => SpringLaw::Steel {
-                        normal: SteelLaw::new(&s.steel, area, l_r),
+                        normal: self.bar_law(s, area, l_r),
                         // Dowel action, capped at the shear yield of the bar.
                         shear: ShearLaw {
                             k: g_s * area / l_r,

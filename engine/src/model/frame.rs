@@ -1,5 +1,5 @@
 //! Generates the blocks of an RC frame in either division system (paper §2.1,
-//! DESIGN §3.2): beam-column-joint, or slab-column.
+//! docs/ARCHITECTURE.md, "The model"): beam-column-joint, or slab-column.
 
 use nalgebra::Vector3;
 
@@ -8,80 +8,156 @@ use super::{BlockInfo, Model};
 use crate::record::MemberKind;
 use crate::scene::{Division, FrameSpec, Scene, Section};
 
-/// Builds the model of the scene's frame.
+/// Builds the model of the scene's frame: the foundations, then storey by
+/// storey its columns, its floor blocks (joints or slab regions) and its beams
+/// (or floor-to-floor bonds). Blocks are numbered in that order.
 pub fn generate(scene: &Scene) -> Model {
-    let f = &scene.frame;
-    let mut b = Builder::new(&scene.sections, scene.lattice);
-    let cum = |v: &[f64]| -> Vec<f64> {
-        let mut out = vec![0.0];
-        for x in v {
-            out.push(out.last().unwrap() + x);
+    let builder =
+        Builder::new(&scene.sections, scene.lattice).with_bar_buckling(scene.effects.bar_buckling);
+    let mut g = FrameGen::new(scene, builder);
+    g.foundations();
+    for k in 1..=scene.frame.storeys.len() {
+        g.columns(k);
+        if g.floor_depth[k - 1] == 0.0 {
+            // No beams and no slab: the column runs on into the next storey.
+            continue;
         }
-        out
-    };
-    let xs = cum(&f.bays_x);
-    let ys = cum(&f.bays_y);
-    let zs = cum(&f.storeys);
-    let ns = f.storeys.len();
-    let sec = |i: usize| &scene.sections[i];
-    let has_x = !f.bays_x.is_empty();
-    let has_y = !f.bays_y.is_empty();
-    let floor_depth = floor_depths(f, &scene.sections);
-    let density = |s: usize| sec(s).concrete.density;
-    let col_plan = |k: usize| {
-        let s = sec(f.column_section[k - 1]);
-        (s.b, s.h)
-    };
+        g.floor_blocks(k);
+        g.beams(k);
+    }
+    g.b.finish()
+}
 
-    // Foundations.
-    let mut top_of: Vec<Vec<u32>> = vec![vec![0; ys.len()]; xs.len()];
-    for (i, &x) in xs.iter().enumerate() {
-        for (j, &y) in ys.iter().enumerate() {
-            let (cb, ch) = col_plan(1);
-            let m = b.member(MemberKind::Foundation, format!("foundation F({i},{j})"));
-            let info = BlockInfo {
-                kind: MemberKind::Foundation,
-                member: m,
-                storey: 0,
-                grid: [i as u32, j as u32],
-            };
-            let half = Vector3::new(cb / 2.0, ch / 2.0, f.foundation_depth / 2.0);
-            let s = f.column_section[0];
-            top_of[i][j] = b.block(
-                Vector3::new(x, y, -f.foundation_depth / 2.0),
-                half,
-                solid(half, density(s)),
-                true,
-                info,
-            );
+/// The frame being generated: grid lines, levels, and the blocks each grid
+/// point ends in so far.
+struct FrameGen<'a> {
+    scene: &'a Scene,
+    f: &'a FrameSpec,
+    b: Builder<'a>,
+    /// Grid lines along x and y and levels \[m\], from 0.
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    zs: Vec<f64>,
+    has_x: bool,
+    has_y: bool,
+    floor_depth: Vec<f64>,
+    /// Plan of the frame along x and y \[m\] (the tributary width without bays).
+    plan_x: f64,
+    plan_y: f64,
+    /// The topmost block at each grid point so far.
+    top_of: Vec<Vec<u32>>,
+    /// The floor block of each level and grid point.
+    floor: Vec<Vec<Vec<u32>>>,
+}
+
+/// Cumulative sums from 0: grid lines from bay widths.
+fn cumulative(v: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0];
+    for x in v {
+        out.push(out.last().unwrap() + x);
+    }
+    out
+}
+
+impl<'a> FrameGen<'a> {
+    fn new(scene: &'a Scene, b: Builder<'a>) -> Self {
+        let f = &scene.frame;
+        let xs = cumulative(&f.bays_x);
+        let ys = cumulative(&f.bays_y);
+        let zs = cumulative(&f.storeys);
+        let has_x = !f.bays_x.is_empty();
+        let has_y = !f.bays_y.is_empty();
+        let ground_col = &scene.sections[f.column_section[0]];
+        let plan_x = if has_x {
+            xs[xs.len() - 1]
+        } else {
+            f.tributary_width.unwrap_or(ground_col.b)
+        };
+        let plan_y = if has_y {
+            ys[ys.len() - 1]
+        } else {
+            f.tributary_width.unwrap_or(ground_col.h)
+        };
+        let top_of = vec![vec![0; ys.len()]; xs.len()];
+        let floor = vec![vec![vec![0; ys.len()]; xs.len()]; f.storeys.len() + 1];
+        FrameGen {
+            scene,
+            f,
+            b,
+            floor_depth: floor_depths(f, &scene.sections),
+            xs,
+            ys,
+            zs,
+            has_x,
+            has_y,
+            plan_x,
+            plan_y,
+            top_of,
+            floor,
         }
     }
 
-    // Floor blocks (joints, or slab-column floor blocks) per level and grid point.
-    let mut floor: Vec<Vec<Vec<u32>>> = vec![vec![vec![0; ys.len()]; xs.len()]; ns + 1];
-    let plan_x = if has_x {
-        xs[xs.len() - 1]
-    } else {
-        f.tributary_width.unwrap_or(col_plan(1).0)
-    };
-    let plan_y = if has_y {
-        ys[ys.len() - 1]
-    } else {
-        f.tributary_width.unwrap_or(col_plan(1).1)
-    };
-    for k in 1..=ns {
-        let z_top = zs[k];
-        let depth = floor_depth[k - 1];
-        // Columns of storey k, from the floor below up to the underside of floor k.
-        let z_bot = zs[k - 1];
-        let z_under = z_top - depth;
+    fn sec(&self, i: usize) -> &'a Section {
+        &self.scene.sections[i]
+    }
+
+    fn density(&self, s: usize) -> f64 {
+        self.sec(s).concrete.density
+    }
+
+    /// Width and depth of the columns of storey `k` (1-based) \[m\].
+    fn col_plan(&self, k: usize) -> (f64, f64) {
+        let s = self.sec(self.f.column_section[k - 1]);
+        (s.b, s.h)
+    }
+
+    /// A kinematic foundation block under every grid point.
+    fn foundations(&mut self) {
+        let f = self.f;
+        let (cb, ch) = self.col_plan(1);
+        let s = f.column_section[0];
+        for i in 0..self.xs.len() {
+            for j in 0..self.ys.len() {
+                let (x, y) = (self.xs[i], self.ys[j]);
+                let m = self
+                    .b
+                    .member(MemberKind::Foundation, format!("foundation F({i},{j})"));
+                let info = BlockInfo {
+                    kind: MemberKind::Foundation,
+                    member: m,
+                    storey: 0,
+                    grid: [i as u32, j as u32],
+                };
+                let half = Vector3::new(cb / 2.0, ch / 2.0, f.foundation_depth / 2.0);
+                let mass = solid(half, self.density(s));
+                self.top_of[i][j] = self.b.block(
+                    Vector3::new(x, y, -f.foundation_depth / 2.0),
+                    half,
+                    mass,
+                    true,
+                    info,
+                );
+            }
+        }
+    }
+
+    /// The columns of storey `k`, from the floor below up to the underside of
+    /// floor `k`, each tied to what is below it.
+    fn columns(&mut self, k: usize) {
+        let f = self.f;
+        let z_top = self.zs[k];
+        let z_bot = self.zs[k - 1];
+        let z_under = z_top - self.floor_depth[k - 1];
         let s_col = f.column_section[k - 1];
-        let (cb, ch) = col_plan(k);
+        let (cb, ch) = self.col_plan(k);
         let n = f.blocks_per_column;
         let l = (z_under - z_bot) / n as f64;
-        for (i, &x) in xs.iter().enumerate() {
-            for (j, &y) in ys.iter().enumerate() {
-                let m = b.member(MemberKind::Column, format!("column C({i},{j}) storey {k}"));
+        for i in 0..self.xs.len() {
+            for j in 0..self.ys.len() {
+                let (x, y) = (self.xs[i], self.ys[j]);
+                let m = self
+                    .b
+                    .member(MemberKind::Column, format!("column C({i},{j}) storey {k}"));
                 let info = BlockInfo {
                     kind: MemberKind::Column,
                     member: m,
@@ -89,111 +165,154 @@ pub fn generate(scene: &Scene) -> Model {
                     grid: [i as u32, j as u32],
                 };
                 let half = Vector3::new(cb / 2.0, ch / 2.0, l / 2.0);
-                let mut below = top_of[i][j];
+                let mass = solid(half, self.density(s_col));
+                let mut below = self.top_of[i][j];
                 for s in 0..n {
                     let zc = z_bot + l * (s as f64 + 0.5);
-                    let blk = b.block(
-                        Vector3::new(x, y, zc),
-                        half,
-                        solid(half, density(s_col)),
-                        false,
-                        info,
-                    );
-                    b.interface(below, blk, Vector3::new(x, y, zc - l / 2.0), Axis::Z, s_col);
+                    let blk = self
+                        .b
+                        .block(Vector3::new(x, y, zc), half, mass, false, info);
+                    self.b
+                        .interface(below, blk, Vector3::new(x, y, zc - l / 2.0), Axis::Z, s_col);
                     below = blk;
                 }
-                top_of[i][j] = below;
+                self.top_of[i][j] = below;
             }
         }
-        if depth == 0.0 {
-            // No beams and no slab: the column runs on into the next storey.
-            continue;
-        }
-        // Floor blocks at level k.
-        for (i, &x) in xs.iter().enumerate() {
-            for (j, &y) in ys.iter().enumerate() {
+    }
+
+    /// The floor blocks of level `k` (joints, or slab-column regions), each
+    /// tied to the column below.
+    fn floor_blocks(&mut self, k: usize) {
+        let f = self.f;
+        let z_top = self.zs[k];
+        let depth = self.floor_depth[k - 1];
+        let z_under = z_top - depth;
+        let s_col = f.column_section[k - 1];
+        for i in 0..self.xs.len() {
+            for j in 0..self.ys.len() {
+                let (x, y) = (self.xs[i], self.ys[j]);
                 let zc = z_top - depth / 2.0;
                 let blk = match f.division {
-                    Division::BeamColumnJoint => {
-                        let m = b.member(MemberKind::Joint, format!("joint J({i},{j}) level {k}"));
-                        let info = BlockInfo {
-                            kind: MemberKind::Joint,
-                            member: m,
-                            storey: k as u32,
-                            grid: [i as u32, j as u32],
-                        };
-                        let half = Vector3::new(cb / 2.0, ch / 2.0, depth / 2.0);
-                        b.block(
-                            Vector3::new(x, y, zc),
-                            half,
-                            solid(half, density(s_col)),
-                            false,
-                            info,
-                        )
-                    }
-                    Division::SlabColumn => {
-                        // Tributary region of the grid point: half a bay each way,
-                        // the column face at the edges.
-                        let span = |v: &[f64], idx: usize, face: f64| {
-                            let lo = if idx == 0 {
-                                v[0] - face / 2.0
-                            } else {
-                                0.5 * (v[idx - 1] + v[idx])
-                            };
-                            let hi = if idx + 1 == v.len() {
-                                v[idx] + face / 2.0
-                            } else {
-                                0.5 * (v[idx] + v[idx + 1])
-                            };
-                            (lo, hi)
-                        };
-                        let (x0, x1) = span(&xs, i, cb);
-                        let (y0, y1) = span(&ys, j, ch);
-                        let half = Vector3::new((x1 - x0) / 2.0, (y1 - y0) / 2.0, depth / 2.0);
-                        let centre = Vector3::new(0.5 * (x0 + x1), 0.5 * (y0 + y1), zc);
-                        let m = b.member(MemberKind::Slab, format!("slab S({i},{j}) level {k}"));
-                        let info = BlockInfo {
-                            kind: MemberKind::Slab,
-                            member: m,
-                            storey: k as u32,
-                            grid: [i as u32, j as u32],
-                        };
-                        // Lumped mass: the beams, joint and slab of the region,
-                        // the slab less the plan the full-depth beams and
-                        // joint already fill.
-                        let (ax, ay) = (x1 - x0, y1 - y0);
-                        let [bx, by] = beam_widths(scene, k);
-                        let full_depth = cb * ch
-                            + if has_x { (ax - cb).max(0.0) * bx } else { 0.0 }
-                            + if has_y { (ay - ch).max(0.0) * by } else { 0.0 };
-                        let mass = slab_column_mass(scene, k, (ax, ay), (cb, ch), has_x, has_y)
-                            + (ax * ay - full_depth).max(0.0) * f.slab_thickness * density(s_col)
-                            + ax * ay * f.floor_extra_mass;
-                        b.block(centre, half, mass, false, info)
-                    }
+                    Division::BeamColumnJoint => self.joint(k, (i, j), zc),
+                    Division::SlabColumn => self.slab_region(k, (i, j), zc),
                 };
-                b.interface(
-                    top_of[i][j],
+                self.b.interface(
+                    self.top_of[i][j],
                     blk,
                     Vector3::new(x, y, z_under),
                     Axis::Z,
                     s_col,
                 );
-                floor[k][i][j] = blk;
-                top_of[i][j] = blk;
+                self.floor[k][i][j] = blk;
+                self.top_of[i][j] = blk;
             }
         }
-        // Beams (beam-column-joint) or floor-to-floor bonds (slab-column).
-        let total_beam_len = beam_length_sum(&xs, &ys, cb, ch, has_x, has_y);
-        // The slab over the gross plan, to the columns' outer faces where there
-        // are bays, less the plan of the full-depth beams and joints that
-        // already carry its depth (docs/scene-format.md, floor mass).
+    }
+
+    /// The joint block of level `k` at grid point `(i, j)`, centred at `zc`.
+    fn joint(&mut self, k: usize, (i, j): (usize, usize), zc: f64) -> u32 {
+        let depth = self.floor_depth[k - 1];
+        let (cb, ch) = self.col_plan(k);
+        let s_col = self.f.column_section[k - 1];
+        let m = self
+            .b
+            .member(MemberKind::Joint, format!("joint J({i},{j}) level {k}"));
+        let info = BlockInfo {
+            kind: MemberKind::Joint,
+            member: m,
+            storey: k as u32,
+            grid: [i as u32, j as u32],
+        };
+        let half = Vector3::new(cb / 2.0, ch / 2.0, depth / 2.0);
+        let mass = solid(half, self.density(s_col));
+        self.b.block(
+            Vector3::new(self.xs[i], self.ys[j], zc),
+            half,
+            mass,
+            false,
+            info,
+        )
+    }
+
+    /// The slab-column floor block of level `k` at grid point `(i, j)`: its
+    /// tributary region, half a bay each way and the column face at the edges.
+    fn slab_region(&mut self, k: usize, (i, j): (usize, usize), zc: f64) -> u32 {
+        let (f, scene) = (self.f, self.scene);
+        let (has_x, has_y) = (self.has_x, self.has_y);
+        let depth = self.floor_depth[k - 1];
+        let (cb, ch) = self.col_plan(k);
+        let s_col = f.column_section[k - 1];
+        let span = |v: &[f64], idx: usize, face: f64| {
+            let lo = if idx == 0 {
+                v[0] - face / 2.0
+            } else {
+                0.5 * (v[idx - 1] + v[idx])
+            };
+            let hi = if idx + 1 == v.len() {
+                v[idx] + face / 2.0
+            } else {
+                0.5 * (v[idx] + v[idx + 1])
+            };
+            (lo, hi)
+        };
+        let (x0, x1) = span(&self.xs, i, cb);
+        let (y0, y1) = span(&self.ys, j, ch);
+        let half = Vector3::new((x1 - x0) / 2.0, (y1 - y0) / 2.0, depth / 2.0);
+        let centre = Vector3::new(0.5 * (x0 + x1), 0.5 * (y0 + y1), zc);
+        let m = self
+            .b
+            .member(MemberKind::Slab, format!("slab S({i},{j}) level {k}"));
+        let info = BlockInfo {
+            kind: MemberKind::Slab,
+            member: m,
+            storey: k as u32,
+            grid: [i as u32, j as u32],
+        };
+        // Lumped mass: the beams, joint and slab of the region, the slab less
+        // the plan the full-depth beams and joint already fill.
+        let (ax, ay) = (x1 - x0, y1 - y0);
+        let [bx, by] = beam_widths(scene, k);
+        let full_depth = cb * ch
+            + if has_x { (ax - cb).max(0.0) * bx } else { 0.0 }
+            + if has_y { (ay - ch).max(0.0) * by } else { 0.0 };
+        let mass = slab_column_mass(scene, k, (ax, ay), (cb, ch), has_x, has_y)
+            + (ax * ay - full_depth).max(0.0) * f.slab_thickness * self.density(s_col)
+            + ax * ay * f.floor_extra_mass;
+        self.b.block(centre, half, mass, false, info)
+    }
+
+    /// Mass of the slab of level `k` that the beams carry \[kg\]: the slab over
+    /// the gross plan, to the columns' outer faces where there are bays, less
+    /// the plan of the full-depth beams and joints that already carry its depth
+    /// (docs/scene-format.md, floor mass), plus the extra floor mass.
+    fn slab_mass(&self, k: usize) -> f64 {
+        let f = self.f;
+        let (has_x, has_y) = (self.has_x, self.has_y);
+        let (cb, ch) = self.col_plan(k);
+        let s_col = f.column_section[k - 1];
         let gross = |has: bool, plan: f64, face: f64| if has { plan + face } else { plan };
-        let gross_area = gross(has_x, plan_x, cb) * gross(has_y, plan_y, ch);
-        let full_depth_area = (xs.len() * ys.len()) as f64 * cb * ch
-            + beam_plan_area(&xs, &ys, (cb, ch), beam_widths(scene, k), (has_x, has_y));
-        let slab_mass = (gross_area - full_depth_area).max(0.0) * f.slab_thickness * density(s_col)
-            + gross_area * f.floor_extra_mass;
+        let gross_area = gross(has_x, self.plan_x, cb) * gross(has_y, self.plan_y, ch);
+        let full_depth_area = (self.xs.len() * self.ys.len()) as f64 * cb * ch
+            + beam_plan_area(
+                &self.xs,
+                &self.ys,
+                (cb, ch),
+                beam_widths(self.scene, k),
+                (has_x, has_y),
+            );
+        (gross_area - full_depth_area).max(0.0) * f.slab_thickness * self.density(s_col)
+            + gross_area * f.floor_extra_mass
+    }
+
+    /// The beams of level `k` (beam-column-joint), carrying the slab's mass
+    /// by length, or the floor-to-floor bonds (slab-column).
+    fn beams(&mut self, k: usize) {
+        let f = self.f;
+        let (cb, ch) = self.col_plan(k);
+        let total_beam_len = beam_length_sum(&self.xs, &self.ys, cb, ch, self.has_x, self.has_y);
+        let slab_mass = self.slab_mass(k);
+        let (xs, ys) = (self.xs.clone(), self.ys.clone());
         for (axis, along, n_lines, s_beam) in [
             (Axis::X, &xs, ys.len(), f.beam_x_section[k - 1]),
             (Axis::Y, &ys, xs.len(), f.beam_y_section[k - 1]),
@@ -201,15 +320,15 @@ pub fn generate(scene: &Scene) -> Model {
             if along.len() < 2 {
                 continue;
             }
-            let sb = sec(s_beam);
-            let zc = z_top - sb.h / 2.0;
+            let sb = self.sec(s_beam);
+            let zc = self.zs[k] - sb.h / 2.0;
             for line in 0..n_lines {
                 for bay in 0..along.len() - 1 {
                     let (ia, ja, ib, jb) = match axis {
                         Axis::X => (bay, line, bay + 1, line),
                         _ => (line, bay, line, bay + 1),
                     };
-                    let (pa, pb) = (floor[k][ia][ja], floor[k][ib][jb]);
+                    let (pa, pb) = (self.floor[k][ia][ja], self.floor[k][ib][jb]);
                     let face = if axis == Axis::X { cb } else { ch };
                     let other = |v: f64| match axis {
                         Axis::X => Vector3::new(v, ys[line], zc),
@@ -218,7 +337,7 @@ pub fn generate(scene: &Scene) -> Model {
                     match f.division {
                         Division::SlabColumn => {
                             let mid = 0.5 * (along[bay] + along[bay + 1]);
-                            b.interface(pa, pb, other(mid), axis, s_beam);
+                            self.b.interface(pa, pb, other(mid), axis, s_beam);
                         }
                         Division::BeamColumnJoint => {
                             let start = along[bay] + face / 2.0;
@@ -229,7 +348,7 @@ pub fn generate(scene: &Scene) -> Model {
                                 Axis::X => format!("beam BX({ia}-{ib},{line}) level {k}"),
                                 _ => format!("beam BY({line},{ja}-{jb}) level {k}"),
                             };
-                            let m = b.member(MemberKind::Beam, label);
+                            let m = self.b.member(MemberKind::Beam, label);
                             let info = BlockInfo {
                                 kind: MemberKind::Beam,
                                 member: m,
@@ -248,24 +367,24 @@ pub fn generate(scene: &Scene) -> Model {
                             let mut prev = pa;
                             for s in 0..nb {
                                 let c = start + l * (s as f64 + 0.5);
-                                let blk = b.block(
+                                let blk = self.b.block(
                                     other(c),
                                     half,
                                     solid(half, sb.concrete.density) + extra,
                                     false,
                                     info,
                                 );
-                                b.interface(prev, blk, other(c - l / 2.0), axis, s_beam);
+                                self.b
+                                    .interface(prev, blk, other(c - l / 2.0), axis, s_beam);
                                 prev = blk;
                             }
-                            b.interface(prev, pb, other(end), axis, s_beam);
+                            self.b.interface(prev, pb, other(end), axis, s_beam);
                         }
                     }
                 }
             }
         }
     }
-    b.finish()
 }
 
 /// Depth of the floor at each level (level `k`, 1-based, at `k - 1`): the

@@ -1,5 +1,5 @@
 //! Concrete lattices of a section and where their springs sit (paper Fig. 4,
-//! DESIGN §3.3).
+//! docs/spring-laws.md).
 //!
 //! Default layout (the paper's figure is not available): the cover ring is cut
 //! into 4 corner pieces and 4 side strips (8 shell lattices), the core into a
@@ -367,7 +367,7 @@ mod tests {
         let (r1, _) = moment_ratio(&cells(&s, 1, Placement::Centroid), &s);
         let (r2, _) = moment_ratio(&cells(&s, 2, Placement::Centroid), &s);
         let (r4, _) = moment_ratio(&cells(&s, 4, Placement::Centroid), &s);
-        // About 80–90 % at the paper's 8 + 8 count (DESIGN §3.3).
+        // About 80–90 % at the paper's 8 + 8 count (docs/spring-laws.md).
         assert!(r1 > 0.80 && r1 < 0.92, "8+8 keeps {r1}");
         assert!(r1 < r2 && r2 < r4 && r4 < 1.0);
         assert!(

@@ -10,9 +10,7 @@ pub mod size;
 pub use blocks::{BlockInfo, BlockSet, angular_velocity};
 pub use interfaces::{InterfaceSet, SpringSet};
 
-use crate::record::{
-    BlockRecord, InterfaceRecord, MemberKind, MemberRecord, ModelRecord, SpringRecord,
-};
+use crate::record::{BlockRecord, InterfaceRecord, MemberRecord, ModelRecord, SpringRecord};
 use crate::scene::{MemberEnd, Scene, SceneError, Selection};
 
 /// Interfaces touching each block, compressed rows: block `b`'s entries are
@@ -78,61 +76,9 @@ impl Model {
         interface * self.springs.stride + k
     }
 
-    /// Blocks matched by a selection; an empty match is an error naming the
-    /// selection's place in the scene file.
+    /// Blocks matched by a selection ([`select`]).
     pub fn select(&self, sel: &Selection) -> Result<Vec<usize>, SceneError> {
-        let b = &self.blocks;
-        let mut out: Vec<usize> = (0..b.len())
-            .filter(|&i| {
-                let info = &b.info[i];
-                sel.kind.is_none_or(|k| k == info.kind)
-                    && sel
-                        .storeys
-                        .as_ref()
-                        .is_none_or(|s| s.contains(&info.storey))
-                    && sel.grid.is_none_or(|g| g == info.grid)
-                    && sel.line_x.is_none_or(|x| x == info.grid[0])
-                    && sel.line_y.is_none_or(|y| y == info.grid[1])
-                    && sel
-                        .blocks
-                        .as_ref()
-                        .is_none_or(|ids| ids.contains(&(i as u32)))
-            })
-            .collect();
-        if let Some(end) = sel.end {
-            // Blocks of a member are numbered from its start (bottom) to its end.
-            let mut keep = Vec::new();
-            for &i in &out {
-                let m = b.info[i].member;
-                let same: Vec<usize> = out
-                    .iter()
-                    .copied()
-                    .filter(|&j| b.info[j].member == m)
-                    .collect();
-                let pick = match end {
-                    MemberEnd::Bottom => same.iter().min(),
-                    MemberEnd::Top => same.iter().max(),
-                };
-                if pick == Some(&i) {
-                    keep.push(i);
-                }
-            }
-            out = keep;
-        }
-        if let Some(ids) = &sel.blocks
-            && let Some(bad) = ids.iter().find(|&&id| id as usize >= b.len())
-        {
-            return Err(sel.origin.error(format!(
-                "block {bad} does not exist (the model has {})",
-                b.len()
-            )));
-        }
-        if out.is_empty() {
-            return Err(sel
-                .origin
-                .error("the selection matches no block of the model"));
-        }
-        Ok(out)
+        select(&self.blocks, sel)
     }
 
     /// Static description for recordings and the viewer.
@@ -178,13 +124,60 @@ impl Model {
             initial_positions: b.position.iter().map(|p| (*p).into()).collect(),
         }
     }
+}
 
-    /// Counts of blocks by member kind, for summaries.
-    pub fn block_counts(&self) -> Vec<(MemberKind, usize)> {
-        MemberKind::ALL
-            .iter()
-            .map(|&k| (k, self.blocks.info.iter().filter(|i| i.kind == k).count()))
-            .filter(|&(_, n)| n > 0)
-            .collect()
+/// Blocks matched by a selection; an empty match is an error naming the
+/// selection's place in the scene file.
+pub fn select(b: &BlockSet, sel: &Selection) -> Result<Vec<usize>, SceneError> {
+    let mut out: Vec<usize> = (0..b.len())
+        .filter(|&i| {
+            let info = &b.info[i];
+            sel.kind.is_none_or(|k| k == info.kind)
+                && sel
+                    .storeys
+                    .as_ref()
+                    .is_none_or(|s| s.contains(&info.storey))
+                && sel.grid.is_none_or(|g| g == info.grid)
+                && sel.line_x.is_none_or(|x| x == info.grid[0])
+                && sel.line_y.is_none_or(|y| y == info.grid[1])
+                && sel
+                    .blocks
+                    .as_ref()
+                    .is_none_or(|ids| ids.contains(&(i as u32)))
+        })
+        .collect();
+    if let Some(end) = sel.end {
+        // Blocks of a member are numbered from its start (bottom) to its end.
+        let mut keep = Vec::new();
+        for &i in &out {
+            let m = b.info[i].member;
+            let same: Vec<usize> = out
+                .iter()
+                .copied()
+                .filter(|&j| b.info[j].member == m)
+                .collect();
+            let pick = match end {
+                MemberEnd::Bottom => same.iter().min(),
+                MemberEnd::Top => same.iter().max(),
+            };
+            if pick == Some(&i) {
+                keep.push(i);
+            }
+        }
+        out = keep;
     }
+    if let Some(ids) = &sel.blocks
+        && let Some(bad) = ids.iter().find(|&&id| id as usize >= b.len())
+    {
+        return Err(sel.origin.error(format!(
+            "block {bad} does not exist (the model has {})",
+            b.len()
+        )));
+    }
+    if out.is_empty() {
+        return Err(sel
+            .origin
+            .error("the selection matches no block of the model"));
+    }
+    Ok(out)
 }

@@ -1,6 +1,7 @@
 //! The simulation: the world, the ordered stages the scene calls for, the time
 //! loop with settling, output, energy bookkeeping and non-finite checks.
 
+pub mod registry;
 pub mod stage;
 pub mod stages;
 pub mod world;
@@ -18,6 +19,7 @@ use std::time::Instant;
 
 use nalgebra::Vector3;
 
+pub use registry::{EffectId, Slot};
 pub use stage::{Stage, StageError, Timed};
 pub use world::{GroundState, Phase, World};
 
@@ -26,7 +28,7 @@ use crate::model::Model;
 use crate::record::{
     FrameSink, LiveCommand, RecordingHeader, RunStatus, RunSummary, SinkError, StageTiming,
 };
-use crate::scene::{EventAction, Scene, SceneError, Settling, TimeStep};
+use crate::scene::{Scene, SceneError, Settling, TimeStep};
 use stages::events::{Action, Scheduled};
 
 /// Shortest critical step accepted \[s\]: below it a run would take millions of
@@ -82,7 +84,8 @@ enum Flow {
 }
 
 impl Simulation {
-    /// Builds the simulation of `scene` on its generated `model`.
+    /// Builds the simulation of `scene` on its generated `model`: the world,
+    /// the stages the registry builds for the scene, the step and its checks.
     pub fn new(scene: &Scene, model: Model) -> Result<Simulation, SceneError> {
         let mut header = RecordingHeader {
             scene_name: scene.name.clone(),
@@ -91,99 +94,28 @@ impl Simulation {
             output_interval: scene.output_interval,
             ground_motion: None,
         };
-        let mut loads = Vec::new();
-        for l in &scene.loads {
-            let blocks = model.select(&l.select)?;
-            let share = l.force / blocks.len() as f64;
-            loads.extend(blocks.into_iter().map(|b| (b, share)));
-        }
-        let mut scheduled = Vec::new();
-        for e in &scene.events {
-            scheduled.push(Scheduled {
-                time: e.time,
-                blocks: model.select(&e.select)?,
-                action: match &e.action {
-                    EventAction::Remove => Action::Remove,
-                    EventAction::Cut => Action::Cut,
-                    EventAction::Impulse(v) => Action::Impulse(*v),
-                },
-            });
-        }
-        let (n_blocks, n_ifaces) = (model.blocks.len(), model.interfaces.len());
         let mut world = World::new(model);
+        world.gravity = scene.gravity();
+        let stages = registry::build(&mut registry::Setup {
+            scene,
+            world: &world,
+            header: &mut header,
+        })?;
         let fx = &scene.effects;
-        if fx.gravity {
-            world.gravity = Vector3::new(0.0, 0.0, -crate::scene::G);
-        }
-
-        let mut list: Vec<Box<dyn Stage>> = vec![Box::new(stages::integrate::Drift)];
-        let shaking = match &scene.ground_motion {
-            Some(g) => Some(ground_motion(g)?),
-            None => None,
-        };
-        if let Some(built) = &shaking {
-            header.ground_motion = Some(built.applied.clone());
-            list.push(Box::new(stages::ground_motion::GroundShaking::new(
-                &world,
-                built.motion.clone(),
-                built.start,
-            )));
-        }
-        if !scheduled.is_empty() {
-            list.push(Box::new(stages::events::Events::new(scheduled)));
-        }
-        if fx.gravity {
-            list.push(Box::new(stages::gravity::Gravity));
-        }
-        if !loads.is_empty() {
-            list.push(Box::new(stages::loads::PointLoads::new(loads)));
-        }
-        if n_ifaces > 0 {
-            list.push(Box::new(stages::bonds::Bonds::new(
-                !fx.spring_failure,
-                fx.stiffness_damping,
-                n_ifaces,
-                n_blocks,
-            )));
-        }
-        if fx.mass_damping > 0.0 || scene.settling.is_some_and(|s| s.damping > 0.0) {
-            list.push(Box::new(stages::damping::MassDamping::new(fx.mass_damping)));
-        }
-        list.push(Box::new(stages::integrate::Kick));
-        // After the second half-kick: impacts on the velocities the next drift
-        // will use. (The work of moving foundations is booked by the bond stage.)
-        if fx.contacts {
-            list.push(Box::new(stages::contacts::Contacts::new(
-                &world,
-                stages::contacts::params(&scene.contact),
-                0.0,
-            )));
-        }
-
-        let estimate = timestep::estimate(&world, fx.stiffness_damping);
-        if estimate.critical < MIN_CRITICAL_STEP {
-            let blk = estimate.limiting_block.unwrap_or(0);
-            return Err(scene.frame.origin.error(format!(
-                    "{} is so small or thin next to its springs that the stable step would be {:.2e} s \
-                     (under {MIN_CRITICAL_STEP:.0e} s); use fewer blocks per member or larger sections",
-                    world.describe_block(blk),
-                    estimate.critical
-                )));
-        }
+        let estimate = stable_estimate(scene, &world)?;
         let footprint = crate::metrics::Footprint::of(&world);
         let mut sim = Simulation {
             world,
-            stages: list.into_iter().map(Timed::new).collect(),
+            stages: stages
+                .into_iter()
+                .map(|b| Timed::new(b.effect, b.slot, b.stage))
+                .collect(),
             header,
             time_step: scene.time_step.clone(),
             beta: fx.stiffness_damping,
             end_time: scene.end_time,
             output_interval: scene.output_interval,
-            settling: if fx.gravity || !scene.loads.is_empty() {
-                scene.settling
-            } else {
-                None
-            },
+            settling: scene.settling_phase(),
             estimate,
             steps_since_estimate: 0,
             nominal_dt: 0.0,
@@ -267,15 +199,22 @@ impl Simulation {
         self.stages.iter().map(|t| t.stage.name()).collect()
     }
 
-    /// Adds a stage before the second half kick, or at the end (after it).
+    /// Adds a stage among the forces, before the second half kick, or after
+    /// the whole step as an observer.
     pub fn insert_stage(&mut self, stage: Box<dyn Stage>, after_kick: bool) {
-        let kick = self
-            .stages
-            .iter()
-            .rposition(|t| t.stage.name() == "integrate")
-            .unwrap_or(self.stages.len());
-        let at = if after_kick { self.stages.len() } else { kick };
-        self.stages.insert(at, Timed::new(stage));
+        let slot = if after_kick {
+            registry::Slot::Observe
+        } else {
+            registry::Slot::Dissipate
+        };
+        let at = self.stages.partition_point(|t| t.slot <= slot);
+        self.stages
+            .insert(at, Timed::new(registry::EffectId::Added, slot, stage));
+    }
+
+    /// Whether the step holds a stage of `effect`.
+    pub fn has_effect(&self, effect: registry::EffectId) -> bool {
+        self.stages.iter().any(|t| t.effect == effect)
     }
 
     /// Collapse duration and mode, once a run has ended.
@@ -290,7 +229,7 @@ impl Simulation {
 
     /// Whether the scene simulates contacts (and so leaves a debris field).
     pub fn has_contacts(&self) -> bool {
-        self.stage_names().contains(&"contacts")
+        self.has_effect(registry::EffectId::Contacts)
     }
 
     /// Height of the building at rest: the highest block top \[m\].
@@ -361,19 +300,26 @@ impl Simulation {
     pub fn step(&mut self) -> Result<(), StageError> {
         for t in &mut self.stages {
             t.run(&mut self.world)?;
-            if let Some(msg) = non_finite(&self.world) {
-                return Err(StageError(format!(
-                    "non-finite state at t = {:.6} s after stage `{}`: {msg}",
-                    self.world.time,
-                    t.stage.name()
-                )));
+            if let Some((block, quantity, value)) = non_finite(&self.world) {
+                return Err(StageError::NonFinite {
+                    time: self.world.time,
+                    stage: t.stage.name(),
+                    block,
+                    label: self.world.describe_block(block),
+                    quantity,
+                    value,
+                });
             }
         }
-        if let Some(msg) = diverged(&self.world) {
-            return Err(StageError(format!(
-                "non-finite state at t = {:.6} s, end of the step: {msg}",
-                self.world.time
-            )));
+        if let Some(block) = diverged(&self.world) {
+            let velocity = self.world.blocks.velocity[block];
+            return Err(StageError::Diverged {
+                time: self.world.time,
+                block,
+                label: self.world.describe_block(block),
+                speed: velocity.norm(),
+                velocity,
+            });
         }
         self.refresh_step();
         Ok(())
@@ -389,109 +335,45 @@ impl Simulation {
         progress: &mut dyn FnMut(&Progress),
     ) -> RunSummary {
         let wall = Instant::now();
-        // Settling is a whole number of steps ending on t = 0 (see `clock`).
-        let start_time = self.settling.map_or(0.0, |s| {
-            -(clock::settling_steps(s.duration, self.nominal_dt) as f64) * self.nominal_dt
-        });
-        self.world.time = start_time;
-        self.world.dt = self.nominal_dt;
-        let mut status = RunStatus::Completed;
+        let start_time = self.begin_run();
         let mut min_dt = self.nominal_dt;
         let mut last_progress = Instant::now();
         let mut schedule = clock::Schedule::new(start_time, self.output_interval);
-        if let Some(s) = self.settling {
-            self.world.phase = Phase::Settling;
-            self.world.settling_damping = s.damping;
-        }
-        self.output.begin(&mut self.world, self.spring_failure);
         let mut main_started = self.settling.is_none();
-        loop {
-            // Settling: ramp the static loads, then hand over at t = 0.
-            if let Some(s) = self.settling.filter(|_| !main_started) {
-                let since = self.world.time - start_time;
-                self.world.load_scale = if s.ramp > 0.0 {
-                    (since / s.ramp).min(1.0)
-                } else {
-                    1.0
-                };
-                // The step nearest t = 0: the last of settling's whole steps
-                // (or, had a re-estimate changed the step, within half a step).
-                if clock::reached(self.world.time, 0.0, self.world.dt) {
-                    main_started = true;
-                    self.world.phase = Phase::Main;
-                    self.world.settling_damping = 0.0;
-                    self.world.load_scale = 1.0;
-                    self.world.time = 0.0;
-                    self.output.start_main(&mut self.world);
-                    schedule = clock::Schedule::new(0.0, self.output_interval);
-                }
-            } else if !main_started {
+        let status = loop {
+            if !main_started && self.settle(start_time) {
                 main_started = true;
+                schedule = clock::Schedule::new(0.0, self.output_interval);
             }
             if schedule.due(self.world.time, self.world.dt) {
-                self.tracker.observe(&self.world);
-                let sent = self.tracker.send(sinks);
-                match sent.and_then(|()| self.output.emit(&mut self.world, sinks)) {
-                    Ok(()) => {}
-                    // The live window was closed: the user ended the run.
-                    Err(SinkError::Disconnected) => {
-                        status = RunStatus::Interrupted {
-                            time: self.world.time,
-                        };
-                        break;
-                    }
-                    Err(e) => {
-                        status = RunStatus::RecordingFailed {
-                            message: e.to_string(),
-                        };
-                        break;
-                    }
+                if let Err(e) = self.output_instant(sinks) {
+                    break self.status_after_output(&e);
                 }
                 schedule.advance(self.world.time, self.world.dt);
                 if let Some(message) = self.output.balance_failure(self.world.time) {
-                    status = RunStatus::NonFinite { message };
-                    break;
+                    break RunStatus::NonFinite { message };
                 }
             }
             if main_started && clock::reached(self.world.time, self.end_time, self.world.dt) {
-                break;
+                break RunStatus::Completed;
             }
             if stop.load(Ordering::Relaxed) || self.poll_commands() == Flow::Stop {
-                status = RunStatus::Interrupted {
+                break RunStatus::Interrupted {
                     time: self.world.time,
                 };
-                break;
             }
             min_dt = min_dt.min(self.nominal_dt);
-            let r = self.step();
-            if let Err(e) = r {
-                // Keep what happened up to the failure: one last frame.
-                self.tracker.observe(&self.world);
-                let _ = self.tracker.send(sinks);
-                let _ = self.output.emit(&mut self.world, sinks);
-                status = RunStatus::NonFinite { message: e.0 };
-                break;
+            if let Err(e) = self.step() {
+                break self.last_frame_after(&e, sinks);
             }
             if last_progress.elapsed().as_secs_f64() > 0.1 {
                 last_progress = Instant::now();
                 progress(&self.progress(start_time, wall));
             }
-        }
+        };
         progress(&self.progress(start_time, wall));
-        // The balance at the state the run stopped in, whatever the stop.
-        self.output.check_balance(&mut self.world);
-        self.tracker.observe(&self.world);
-        let collapse = crate::metrics::CollapseReport::compute(&self.world, &self.tracker);
-        let mut metrics = collapse.metrics();
-        // Debris only for a collapse: a standing frame leaves none.
-        self.debris = collapse
-            .collapsed
-            .then(|| crate::metrics::DebrisReport::compute(&self.world, self.footprint));
-        if let Some(d) = &self.debris {
-            metrics.extend(d.metrics(self.building_height()));
-        }
-        self.collapse = Some(collapse);
-        let summary = RunSummary {
+        let metrics = self.finish_reports();
+        let mut summary = RunSummary {
             status,
             steps: self.world.step,
             wall_seconds: wall.elapsed().as_secs_f64(),
@@ -508,8 +390,111 @@ impl Simulation {
                 .filter(|_| self.has_contacts())
                 .map(|d| d.grid()),
         };
-        let _ = self.output.flush_events(&mut self.world, sinks);
+        // Events of the last steps; a run that ended well but could not write
+        // them failed to record (a live window closed at the end is no failure).
+        if let Err(e) = self.output.flush_events(&mut self.world, sinks)
+            && !matches!(e, SinkError::Disconnected)
+            && summary.status == RunStatus::Completed
+        {
+            summary.status = recording_failed(&e);
+        }
         summary
+    }
+
+    /// Puts the clock at the start (settling is a whole number of steps ending
+    /// on t = 0, see `clock`), enters the settling phase if there is one and
+    /// takes the energy reference; returns the start time \[s\].
+    fn begin_run(&mut self) -> f64 {
+        let start_time = self.settling.map_or(0.0, |s| {
+            -(clock::settling_steps(s.duration, self.nominal_dt) as f64) * self.nominal_dt
+        });
+        self.world.time = start_time;
+        self.world.dt = self.nominal_dt;
+        if let Some(s) = self.settling {
+            self.world.phase = Phase::Settling;
+            self.world.settling_damping = s.damping;
+        }
+        self.output.begin(&mut self.world, self.spring_failure);
+        start_time
+    }
+
+    /// Settling: ramps the static loads in; at the step nearest t = 0 (the last
+    /// of settling's whole steps or, had a re-estimate changed the step, within
+    /// half a step) hands over to the main phase and returns `true`.
+    fn settle(&mut self, start_time: f64) -> bool {
+        let Some(s) = self.settling else {
+            return true;
+        };
+        let since = self.world.time - start_time;
+        self.world.load_scale = if s.ramp > 0.0 {
+            (since / s.ramp).min(1.0)
+        } else {
+            1.0
+        };
+        if !clock::reached(self.world.time, 0.0, self.world.dt) {
+            return false;
+        }
+        self.world.phase = Phase::Main;
+        self.world.settling_damping = 0.0;
+        self.world.load_scale = 1.0;
+        self.world.time = 0.0;
+        self.output.start_main(&mut self.world);
+        true
+    }
+
+    /// An output instant: the response tracker and a frame to every sink.
+    fn output_instant(&mut self, sinks: &mut [Box<dyn FrameSink>]) -> Result<(), StageError> {
+        self.tracker.observe(&self.world);
+        self.tracker.send(sinks)?;
+        self.output.emit(&mut self.world, sinks)?;
+        Ok(())
+    }
+
+    /// The status a failed output instant ends the run with.
+    fn status_after_output(&self, e: &StageError) -> RunStatus {
+        match e {
+            // The live window was closed: the user ended the run.
+            StageError::Sink(SinkError::Disconnected) => RunStatus::Interrupted {
+                time: self.world.time,
+            },
+            StageError::Sink(e) => recording_failed(e),
+            other => RunStatus::NonFinite {
+                message: other.to_string(),
+            },
+        }
+    }
+
+    /// After a failed step: keeps what happened up to the failure in one last
+    /// frame; the status names the failure (and a failure to write that frame).
+    fn last_frame_after(&mut self, e: &StageError, sinks: &mut [Box<dyn FrameSink>]) -> RunStatus {
+        self.tracker.observe(&self.world);
+        let written = self
+            .tracker
+            .send(sinks)
+            .and_then(|()| self.output.emit(&mut self.world, sinks));
+        let message = match written {
+            Ok(()) | Err(SinkError::Disconnected) => e.to_string(),
+            Err(w) => format!("{e}; the last frame was not written: {w}"),
+        };
+        RunStatus::NonFinite { message }
+    }
+
+    /// The balance, collapse and debris at the state the run stopped in,
+    /// whatever the stop; returns the named figures for the summary.
+    fn finish_reports(&mut self) -> Vec<(String, f64)> {
+        self.output.check_balance(&mut self.world);
+        self.tracker.observe(&self.world);
+        let collapse = crate::metrics::CollapseReport::compute(&self.world, &self.tracker);
+        let mut metrics = collapse.metrics();
+        // Debris only for a collapse: a standing frame leaves none.
+        self.debris = collapse
+            .collapsed
+            .then(|| crate::metrics::DebrisReport::compute(&self.world, self.footprint));
+        if let Some(d) = &self.debris {
+            metrics.extend(d.metrics(self.building_height()));
+        }
+        self.collapse = Some(collapse);
+        metrics
     }
 
     fn progress(&self, start_time: f64, wall: Instant) -> Progress {
@@ -523,7 +508,8 @@ impl Simulation {
         }
     }
 
-    /// Wall time per stage (stages sharing a name are merged), plus output.
+    /// Wall time per stage (stages sharing a timing name, such as several
+    /// probes, are merged), plus output.
     pub fn timings(&self) -> Vec<StageTiming> {
         let mut out: Vec<StageTiming> = Vec::new();
         for t in &self.stages {
@@ -541,35 +527,38 @@ impl Simulation {
     }
 }
 
-/// The ground motion of the scene's `[ground_motion]`, and its start time.
-fn ground_motion(
-    g: &crate::scene::GroundMotionSpec,
-) -> Result<crate::loads::applied::Built, SceneError> {
-    crate::loads::applied::build(g)
+/// The critical-step estimate of `world`, refused when it is below
+/// [`MIN_CRITICAL_STEP`] (a model no run could finish).
+fn stable_estimate(scene: &Scene, world: &World) -> Result<StepEstimate, SceneError> {
+    let estimate = timestep::estimate(world, scene.effects.stiffness_damping);
+    if estimate.critical < MIN_CRITICAL_STEP {
+        let blk = estimate.limiting_block.unwrap_or(0);
+        return Err(scene.frame.origin.error(format!(
+            "{} is so small or thin next to its springs that the stable step would be {:.2e} s \
+             (under {MIN_CRITICAL_STEP:.0e} s); use fewer blocks per member or larger sections",
+            world.describe_block(blk),
+            estimate.critical
+        )));
+    }
+    Ok(estimate)
 }
 
 /// Speed [m/s] above which a block has diverged: nothing in a collapse moves at
 /// a hundredth of it, and a run blowing up passes it long before it overflows.
 pub const DIVERGED_SPEED: f64 = 1e4;
 
-/// The first block faster than [`DIVERGED_SPEED`], described; checked once a
-/// step (a run blowing up takes many steps to get there, not one stage).
-fn diverged(w: &World) -> Option<String> {
-    let b = &w.blocks;
-    let i = b
+/// The first block faster than [`DIVERGED_SPEED`]; checked once a step (a run
+/// blowing up takes many steps to get there, not one stage).
+fn diverged(w: &World) -> Option<usize> {
+    w.blocks
         .velocity
         .iter()
-        .position(|v| v.norm_squared() > DIVERGED_SPEED * DIVERGED_SPEED)?;
-    Some(format!(
-        "{} has diverged: it moves at {:.3e} m/s (velocity {:?})",
-        w.describe_block(i),
-        b.velocity[i].norm(),
-        b.velocity[i]
-    ))
+        .position(|v| v.norm_squared() > DIVERGED_SPEED * DIVERGED_SPEED)
 }
 
-/// First non-finite block quantity, described; `None` when all is finite.
-fn non_finite(w: &World) -> Option<String> {
+/// The first non-finite block quantity: block, what, value; `None` when all
+/// is finite.
+fn non_finite(w: &World) -> Option<(usize, &'static str, Vector3<f64>)> {
     let b = &w.blocks;
     if [
         &b.position,
@@ -592,11 +581,18 @@ fn non_finite(w: &World) -> Option<String> {
             ("torque", b.torque[i]),
         ] {
             if !v.iter().all(|x| x.is_finite()) {
-                return Some(format!("{} has {what} {v:?}", w.describe_block(i)));
+                return Some((i, what, v));
             }
         }
     }
     None
+}
+
+/// The status of a run whose recording failed.
+fn recording_failed(e: &SinkError) -> RunStatus {
+    RunStatus::RecordingFailed {
+        message: e.to_string(),
+    }
 }
 
 /// Whether every component is finite: `x·0` is 0 for a finite `x` and NaN

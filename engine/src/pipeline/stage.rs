@@ -1,33 +1,77 @@
 //! The step as an ordered list of stages (YADE's engine list): each does one
-//! effect, is built only when the scene calls for it, and is timed.
+//! effect, is built only when the scene calls for it (`registry`), and is timed.
 
 use std::time::{Duration, Instant};
 
-use super::world::World;
-use crate::record::StageTiming;
+use nalgebra::Vector3;
 
-/// A stage failed; the simulation stops with this message.
+use super::registry::{EffectId, Slot};
+use super::world::World;
+use crate::record::{SinkError, StageTiming};
+
+/// Why a step failed; the simulation stops with it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{0}")]
-pub struct StageError(pub String);
+pub enum StageError {
+    /// A block quantity became NaN or infinite during a stage.
+    #[error(
+        "non-finite state at t = {time:.6} s after stage `{stage}`: {label} has {quantity} {value:?}"
+    )]
+    NonFinite {
+        time: f64,
+        stage: &'static str,
+        block: usize,
+        /// The block described for people: index and member.
+        label: String,
+        quantity: &'static str,
+        value: Vector3<f64>,
+    },
+    /// A block moves faster than [`super::DIVERGED_SPEED`]: the step is unstable.
+    #[error(
+        "non-finite state at t = {time:.6} s, end of the step: {label} has diverged: \
+         it moves at {speed:.3e} m/s (velocity {velocity:?})"
+    )]
+    Diverged {
+        time: f64,
+        block: usize,
+        label: String,
+        speed: f64,
+        velocity: Vector3<f64>,
+    },
+    /// A frame or the events could not be written.
+    #[error(transparent)]
+    Sink(#[from] SinkError),
+    /// A stage's own failure, in words.
+    #[error("{0}")]
+    Failed(String),
+}
 
 /// One effect of the step.
 pub trait Stage: Send {
+    /// The name the stage list prints (the effect's).
     fn name(&self) -> &'static str;
+    /// The row of the timing table; stages of one effect that run at two
+    /// places of the step (drift and kick) give each its own.
+    fn timing_name(&self) -> &'static str {
+        self.name()
+    }
     fn run(&mut self, world: &mut World) -> Result<(), StageError>;
 }
 
-/// A stage with its accumulated wall time.
+/// A stage with its effect, its slot and its accumulated wall time.
 pub struct Timed {
     pub stage: Box<dyn Stage>,
+    pub effect: EffectId,
+    pub slot: Slot,
     pub elapsed: Duration,
     pub calls: u64,
 }
 
 impl Timed {
-    pub fn new(stage: Box<dyn Stage>) -> Self {
+    pub fn new(effect: EffectId, slot: Slot, stage: Box<dyn Stage>) -> Self {
         Timed {
             stage,
+            effect,
+            slot,
             elapsed: Duration::ZERO,
             calls: 0,
         }
@@ -43,7 +87,7 @@ impl Timed {
 
     pub fn timing(&self) -> StageTiming {
         StageTiming {
-            name: self.stage.name().to_string(),
+            name: self.stage.timing_name().to_string(),
             seconds: self.elapsed.as_secs_f64(),
             calls: self.calls,
         }

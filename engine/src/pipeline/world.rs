@@ -5,7 +5,7 @@ use nalgebra::Vector3;
 use crate::model::{Adjacency, BlockSet, InterfaceSet, Model, SpringSet};
 use crate::record::{Counters, Energies, Event, MemberRecord};
 
-/// Before t = 0 the static loads ramp in under heavy damping (DESIGN §3.4).
+/// Before t = 0 the static loads ramp in under heavy damping (docs/ARCHITECTURE.md, "The step").
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Phase {
     Settling,
@@ -18,6 +18,17 @@ pub struct GroundState {
     pub displacement: Vector3<f64>,
     pub velocity: Vector3<f64>,
     pub acceleration: Vector3<f64>,
+}
+
+/// Changes to the topology since a stage that keeps its own view of it (the
+/// contact pair filter) last took them: filled where they happen (the bonds
+/// and events stages), taken with [`std::mem::take`] or drained by the reader.
+#[derive(Debug, Default)]
+pub struct Changes {
+    /// Interfaces that separated.
+    pub separated: Vec<u32>,
+    /// Blocks that were removed (each once).
+    pub removed: Vec<u32>,
 }
 
 /// Everything the stages read and write.
@@ -44,8 +55,8 @@ pub struct World {
     pub counters: Counters,
     /// Events since the last output, in time order.
     pub events: Vec<Event>,
-    /// Interfaces that separated this step (for the contact pair filter).
-    pub separated: Vec<u32>,
+    /// Separations and removals not yet passed on (to the contact pair filter).
+    pub changes: Changes,
     /// Springs were removed since the last time-step estimate.
     pub topology_changed: bool,
     /// Blocks destroyed by a blast: not integrated, no interfaces, not drawn.
@@ -79,7 +90,7 @@ impl World {
             energies: Energies::default(),
             counters: Counters::default(),
             events: Vec::new(),
-            separated: Vec::new(),
+            changes: Changes::default(),
             topology_changed: false,
             removed: vec![false; n],
             contact_totals: Default::default(),

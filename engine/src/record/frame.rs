@@ -1,6 +1,6 @@
 //! Plain data a run emits. The viewer depends on the engine for these types only.
 
-/// Kind of structural member a block belongs to (DESIGN §3.2).
+/// Kind of structural member a block belongs to (docs/ARCHITECTURE.md, "The model").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[repr(u8)]
 pub enum MemberKind {
@@ -60,7 +60,7 @@ impl SpringKind {
     }
 }
 
-/// Damage state of one spring, ordered by severity (DESIGN §3.3).
+/// Damage state of one spring, ordered by severity (docs/spring-laws.md).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
 #[repr(u8)]
 pub enum SpringState {

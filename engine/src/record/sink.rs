@@ -4,7 +4,7 @@ use super::response::ResponseSample;
 use super::{Event, Frame, RecordingHeader, RunSummary};
 
 /// Error of a frame sink (disk full, viewer gone, ...).
-#[derive(Debug, thiserror::Error)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SinkError {
     #[error("recording {path}: {message}")]
     Recording { path: String, message: String },

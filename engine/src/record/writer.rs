@@ -1,6 +1,5 @@
 //! The HDF5 recorder: a [`FrameSink`] that writes a recording on its own thread,
-//! in SWMR mode so that another process can follow the run (DESIGN §5,
-//! docs/recording-format.md).
+//! in SWMR mode so that another process can follow the run (docs/recording-format.md).
 //!
 //! The simulation hands frames to a bounded queue and waits on the disk only when
 //! the queue is full. The writer thread appends each frame as it arrives and

@@ -4,8 +4,25 @@ use std::fmt;
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum SceneError {
-    Io { file: String, message: String },
+    Io {
+        file: String,
+        message: String,
+    },
     Invalid(Box<Located>),
+    /// A ground-motion record the scene names is bad: the scene key that
+    /// names it, and the record file and line at fault.
+    GroundMotion {
+        at: Box<Located>,
+        record: RecordPlace,
+    },
+}
+
+/// Where in a ground-motion record a problem is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordPlace {
+    pub file: std::path::PathBuf,
+    /// 1-based line, when the problem is on one.
+    pub line: Option<usize>,
 }
 
 /// A problem at a place in the scene file.
@@ -23,7 +40,7 @@ pub struct Located {
 impl SceneError {
     pub fn located(&self) -> Option<&Located> {
         match self {
-            SceneError::Invalid(l) => Some(l),
+            SceneError::Invalid(l) | SceneError::GroundMotion { at: l, .. } => Some(l),
             SceneError::Io { .. } => None,
         }
     }
@@ -33,7 +50,7 @@ impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             SceneError::Io { file, message } => write!(f, "{file}: cannot read: {message}"),
-            SceneError::Invalid(l) => {
+            SceneError::Invalid(l) | SceneError::GroundMotion { at: l, .. } => {
                 write!(f, "{}:{}:{}: ", l.file, l.line, l.column)?;
                 if !l.field.is_empty() {
                     write!(f, "field `{}`: ", l.field)?;

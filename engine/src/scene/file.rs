@@ -44,6 +44,7 @@ pub struct RawEffects {
     pub spring_failure: bool,
     pub contacts: bool,
     pub damping: RawDamping,
+    pub bar_buckling: bool,
 }
 
 impl Default for RawEffects {
@@ -53,6 +54,7 @@ impl Default for RawEffects {
             spring_failure: true,
             contacts: false,
             damping: RawDamping::default(),
+            bar_buckling: false,
         }
     }
 }
@@ -316,15 +318,27 @@ pub struct RawContact {
 }
 
 impl Default for RawContact {
+    /// The default concrete law of the contact model
+    /// ([`crate::contact::RestitutionLaw::CONCRETE`]), written out once there.
     fn default() -> Self {
+        let crate::contact::RestitutionLaw::Concrete {
+            e_ref,
+            v_ref,
+            k,
+            e_min,
+            e_max,
+        } = crate::contact::RestitutionLaw::CONCRETE
+        else {
+            unreachable!("the default restitution law is the concrete one")
+        };
         RawContact {
             restitution: "concrete".into(),
-            e: 0.5,
-            e_ref: 0.5,
-            v_ref_m_s: 1.0,
-            exponent: 0.4,
-            e_min: 0.1,
-            e_max: 0.6,
+            e: e_ref,
+            e_ref,
+            v_ref_m_s: v_ref,
+            exponent: k,
+            e_min,
+            e_max,
             friction: 0.6,
             max_iterations: 50,
         }

@@ -1,6 +1,6 @@
 //! Materials in SI units, converted from the scene's MPa.
 
-/// Concrete (DESIGN §3.3), SI units.
+/// Concrete (docs/spring-laws.md), SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ConcreteMaterial {
     /// Prism compressive strength `f_c` \[Pa\].

@@ -11,10 +11,11 @@ mod locate;
 mod material;
 mod ranges;
 mod section;
+mod step_rules;
 mod time_checks;
 mod validate;
 
-pub use error::SceneError;
+pub use error::{RecordPlace, SceneError};
 pub use material::{ConcreteMaterial, SteelMaterial};
 pub use section::{Bar, Section, Stirrups};
 pub use time_checks::{

@@ -12,7 +12,7 @@ use super::{Case, ImpactLaw, Outcome, Problem, Settings, StudyError, intensity};
 use crate::model::Model;
 use crate::pipeline::Simulation;
 use crate::record::RunStatus;
-use crate::scene::{self, Placement, RestitutionSpec, Scene, TimeStep};
+use crate::scene::{self, Placement, RestitutionLaw, Scene, TimeStep};
 
 /// Where the example scenes are, and how much of them to run.
 #[derive(Clone, Debug)]
@@ -207,7 +207,7 @@ fn apply(scene: &mut Scene, s: &Settings) {
         Placement::Centroid
     };
     if let ImpactLaw::Constant(e) = s.impact_law {
-        scene.contact.restitution = RestitutionSpec::Constant(e);
+        scene.contact.restitution = RestitutionLaw::Constant(e);
     }
     scene.text = format!(
         "{}\n# accuracy study: {}, end at {} s\n",
@@ -233,11 +233,10 @@ fn demolition(scene: &Scene) -> Result<(f64, u64), StudyError> {
             message: format!("{:?}", summary.status),
         });
     }
-    let reach = summary
-        .metrics
-        .iter()
-        .find(|(k, _)| k == "debris_extent_minus_y_m")
-        .map(|&(_, v)| v)
+    // The typed report, not its summary line: extents are +x, −x, +y, −y.
+    let reach = sim
+        .debris()
+        .map(|d| d.extent[3])
         .ok_or(StudyError::NoAnswer {
             problem: name,
             message: "the run left no debris field".into(),

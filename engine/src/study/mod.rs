@@ -1,4 +1,4 @@
-//! "What accuracy costs in time" (DESIGN §7): reference problems with known
+//! "What accuracy costs in time" (docs/validation.md): reference problems with known
 //! answers, run through the whole pipeline (scene text -> model -> simulation)
 //! under chosen modelling settings, each giving its error against the answer and
 //! its wall time. One file per reference problem; `sweep` lists the runs of a
@@ -239,7 +239,7 @@ pub enum StudyError {
 }
 
 /// Materials and sections of the reference problems: C30 concrete, HRB335 bars,
-/// a 500 × 500 mm column with 8 bars of 22 mm and a 250 × 600 mm beam (DESIGN §8).
+/// a 500 × 500 mm column with 8 bars of 22 mm and a 250 × 600 mm beam (docs/ARCHITECTURE.md, "The reference problems").
 pub const MATERIALS: &str = r#"
 [materials.concrete.C30]
 fc_mpa = 20.1

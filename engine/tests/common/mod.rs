@@ -6,7 +6,7 @@ use engine::model::Model;
 use engine::pipeline::Simulation;
 use engine::scene;
 
-/// Materials and the 500 x 500 column and 250 x 600 beam sections (DESIGN §8).
+/// Materials and the 500 x 500 column and 250 x 600 beam sections (docs/ARCHITECTURE.md, "The reference problems").
 #[allow(unused_imports)] // used by some test targets only
 pub use engine::study::MATERIALS;
 

@@ -1,5 +1,5 @@
 //! Bond forces: every active interface evaluates its springs in parallel
-//! (DESIGN §3.3). Geometry is exact for large rotations: the deformation of a
+//! (docs/spring-laws.md). Geometry is exact for large rotations: the deformation of a
 //! spring at `(y, z)` on the interface plane is `δ = d0 + y D1 + z D2`, with `d0`
 //! the gap between the two anchor points and `D1, D2` the difference of the
 //! rotated in-plane axes of the two blocks, so each spring costs a few scalar
@@ -292,7 +292,7 @@ pub fn separate(w: &mut World, i: usize, cause: EventCause) {
     w.interfaces.active[i] = false;
     w.counters.separations += 1;
     w.topology_changed = true;
-    w.separated.push(i as u32);
+    w.changes.separated.push(i as u32);
     w.events.push(Event {
         time: w.time,
         cause,
@@ -334,4 +334,34 @@ fn stored_energy(law: &SpringLaw, f: [f64; 3]) -> f64 {
 /// True when the law of a slot is a real spring (not padding).
 pub fn is_spring(law: &SpringLaw) -> bool {
     !matches!(law, SpringLaw::Unused)
+}
+
+/// The springs of every interface; `[effects] spring_failure` chooses the
+/// nonlinear laws, `[effects.damping] stiffness_proportional_s` the dashpots.
+/// (The work of moving foundations is booked here too, from the spring forces.)
+pub const EFFECT: crate::pipeline::registry::Effect = crate::pipeline::registry::Effect {
+    id: crate::pipeline::registry::EffectId::Bonds,
+    scene_key: "effects.spring_failure",
+    energy: &[
+        crate::pipeline::registry::EnergyLine::Springs,
+        crate::pipeline::registry::EnergyLine::Damping,
+        crate::pipeline::registry::EnergyLine::Input,
+    ],
+    build: build_effect,
+};
+
+fn build_effect(
+    s: &mut crate::pipeline::registry::Setup<'_>,
+) -> Result<Vec<crate::pipeline::registry::Placed>, crate::scene::SceneError> {
+    let (n_ifaces, n_blocks) = (s.world.interfaces.len(), s.world.blocks.len());
+    let fx = &s.scene.effects;
+    Ok(if n_ifaces > 0 {
+        let stage = Bonds::new(!fx.spring_failure, fx.stiffness_damping, n_ifaces, n_blocks);
+        vec![crate::pipeline::registry::Placed::new(
+            crate::pipeline::registry::Slot::Force,
+            stage,
+        )]
+    } else {
+        Vec::new()
+    })
 }

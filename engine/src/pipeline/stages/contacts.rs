@@ -1,37 +1,40 @@
 //! Contacts and impacts between blocks that share no interface, and with the ground
-//! (DESIGN §3.5): wraps [`ContactSolver`] as the stage after the second half-kick.
+//! (docs/contact-and-ground-motion.md): wraps [`ContactSolver`] as the stage after the second half-kick.
 //! Built only when the scene's `[effects] contacts = true`; until the first
 //! interface separates, a block is removed, or some block has moved (relative
 //! to the ground) by more than its own half thickness, it does no work beyond
 //! that last check: a frame swaying over or sinking onto the ground while every
 //! interface still holds must meet the ground and itself.
 
-use crate::contact::{ContactParams, ContactSolver, GroundPlane, PairFilter, RestitutionLaw};
+use crate::contact::{ContactParams, ContactSolver, GroundPlane, PairFilter};
+use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::World;
-use crate::scene::{ContactSpec, RestitutionSpec};
+use crate::scene::ContactSpec;
+
+/// `[effects] contacts = true`, with the `[contact]` parameters. After the
+/// second half kick: impacts on the velocities the next drift will use.
+pub const EFFECT: Effect = Effect {
+    id: EffectId::Contacts,
+    scene_key: "effects.contacts",
+    energy: &[EnergyLine::Contacts],
+    build,
+};
+
+fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, crate::scene::SceneError> {
+    Ok(if s.scene.effects.contacts {
+        let stage = Contacts::new(s.world, params(&s.scene.contact), 0.0);
+        vec![Placed::new(Slot::Impact, stage)]
+    } else {
+        Vec::new()
+    })
+}
 
 /// Contact parameters from the scene's `[contact]` table; the rest keep their
 /// defaults ([`ContactParams::default`]).
 pub fn params(spec: &ContactSpec) -> ContactParams {
-    let restitution = match spec.restitution {
-        RestitutionSpec::Constant(e) => RestitutionLaw::Constant(e),
-        RestitutionSpec::Concrete {
-            e_ref,
-            v_ref,
-            exponent,
-            e_min,
-            e_max,
-        } => RestitutionLaw::Concrete {
-            e_ref,
-            v_ref,
-            k: exponent,
-            e_min,
-            e_max,
-        },
-    };
     ContactParams {
-        restitution,
+        restitution: spec.restitution,
         friction: spec.friction,
         ground_friction: spec.friction,
         max_sweeps: spec.max_iterations,
@@ -47,8 +50,6 @@ pub struct Contacts {
     filter: PairFilter,
     /// Height of the ground plane at rest [m] (the top of the foundations).
     ground_height: f64,
-    /// Removals already passed on to the filter.
-    removed_seen: Vec<bool>,
 }
 
 impl Contacts {
@@ -74,7 +75,6 @@ impl Contacts {
             solver: ContactSolver::new(params),
             filter,
             ground_height,
-            removed_seen: vec![false; n],
         }
     }
 }
@@ -104,17 +104,14 @@ impl Stage for Contacts {
         if !self.filter.is_active() && moved_far(w) {
             self.filter.activate();
         }
-        for i in w.separated.drain(..) {
+        for i in w.changes.separated.drain(..) {
             let i = i as usize;
             let f = &w.interfaces;
             self.filter
                 .separate(f.block_a[i] as usize, f.block_b[i] as usize);
         }
-        for (i, (&now, seen)) in w.removed.iter().zip(&mut self.removed_seen).enumerate() {
-            if now && !*seen {
-                *seen = true;
-                self.filter.remove_block(i);
-            }
+        for b in w.changes.removed.drain(..) {
+            self.filter.remove_block(b as usize);
         }
         let ground = GroundPlane {
             height: self.ground_height + w.ground.displacement.z,

@@ -23,8 +23,28 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::World;
+
+/// `[effects.damping] mass_proportional_per_s`, and the settling damping of
+/// `[settling] damping_per_s`.
+pub const EFFECT: Effect = Effect {
+    id: EffectId::Damping,
+    scene_key: "effects.damping.mass_proportional_per_s",
+    energy: &[EnergyLine::Damping],
+    build,
+};
+
+fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, crate::scene::SceneError> {
+    let alpha = s.scene.effects.mass_damping;
+    let settling = s.scene.settling.is_some_and(|s| s.damping > 0.0);
+    Ok(if alpha > 0.0 || settling {
+        vec![Placed::new(Slot::Dissipate, MassDamping::new(alpha))]
+    } else {
+        Vec::new()
+    })
+}
 
 pub struct MassDamping {
     /// `α` [1/s] of the scene.

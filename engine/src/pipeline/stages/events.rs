@@ -1,11 +1,41 @@
-//! Scheduled blasts and removals (DESIGN §3.6), and removals asked for live.
+//! Scheduled blasts and removals (docs/ARCHITECTURE.md, "The step"), and removals asked for live.
 //! Each event fires once, at the first step at or after its time.
 
 use nalgebra::Vector3;
 
 use super::bonds::cut;
+use crate::pipeline::registry::{Effect, EffectId, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::{Phase, World};
+use crate::scene::EventAction;
+
+/// `[[events]]`: removals, cuts and impulses at given times.
+pub const EFFECT: Effect = Effect {
+    id: EffectId::Events,
+    scene_key: "events",
+    energy: &[],
+    build,
+};
+
+fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, crate::scene::SceneError> {
+    let mut scheduled = Vec::new();
+    for e in &s.scene.events {
+        scheduled.push(Scheduled {
+            time: e.time,
+            blocks: crate::model::select(&s.world.blocks, &e.select)?,
+            action: match &e.action {
+                EventAction::Remove => Action::Remove,
+                EventAction::Cut => Action::Cut,
+                EventAction::Impulse(v) => Action::Impulse(*v),
+            },
+        });
+    }
+    Ok(if scheduled.is_empty() {
+        Vec::new()
+    } else {
+        vec![Placed::new(Slot::Impose, Events::new(scheduled))]
+    })
+}
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Action {
@@ -74,6 +104,9 @@ pub fn apply(w: &mut World, e: &Scheduled) {
                 // The charge takes the block's energy out of the system.
                 if !w.blocks.kinematic[blk] && !w.removed[blk] {
                     w.energies.input_work -= w.block_kinetic(blk) + w.block_potential(blk);
+                }
+                if !w.removed[blk] {
+                    w.changes.removed.push(blk as u32);
                 }
                 w.removed[blk] = true;
                 w.blocks.velocity[blk].fill(0.0);

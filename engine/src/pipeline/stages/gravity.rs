@@ -1,7 +1,24 @@
 //! Gravity on every dynamic block, ramped in while settling.
 
+use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::{Phase, World};
+
+/// `[effects] gravity = true`.
+pub const EFFECT: Effect = Effect {
+    id: EffectId::Gravity,
+    scene_key: "effects.gravity",
+    energy: &[EnergyLine::Potential, EnergyLine::Input],
+    build,
+};
+
+fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, crate::scene::SceneError> {
+    Ok(if s.scene.effects.gravity {
+        vec![Placed::new(Slot::Force, Gravity)]
+    } else {
+        Vec::new()
+    })
+}
 
 /// While settling the load is ramped, so it has no potential: its work over
 /// the step is booked as input for the energy balance. At this point of the

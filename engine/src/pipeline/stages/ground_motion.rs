@@ -1,4 +1,4 @@
-//! Earthquake excitation (DESIGN §3.6): the ground and the kinematic foundation
+//! Earthquake excitation (docs/contact-and-ground-motion.md): the ground and the kinematic foundation
 //! blocks follow the integrated record. `GroundShaking` runs after the drift and
 //! before the force stages, so springs see the foundations where they are at the
 //! new time. The work the moving foundations do on the structure is booked by
@@ -7,8 +7,29 @@
 use nalgebra::Vector3;
 
 use crate::loads::GroundMotion;
+use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::{GroundState, Phase, World};
+
+/// `[ground_motion]`: the record (or protocol) the foundations follow.
+pub const EFFECT: Effect = Effect {
+    id: EffectId::GroundMotion,
+    scene_key: "ground_motion",
+    energy: &[EnergyLine::Input],
+    build,
+};
+
+fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, crate::scene::SceneError> {
+    let Some(g) = &s.scene.ground_motion else {
+        return Ok(Vec::new());
+    };
+    let built = crate::loads::applied::build(g)?;
+    s.header.ground_motion = Some(built.applied);
+    Ok(vec![Placed::new(
+        Slot::Impose,
+        GroundShaking::new(s.world, built.motion, built.start),
+    )])
+}
 
 pub struct GroundShaking {
     motion: GroundMotion,

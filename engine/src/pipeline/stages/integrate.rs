@@ -1,4 +1,4 @@
-//! Velocity Verlet for rigid blocks (DESIGN §3.4): a half kick with the forces of
+//! Velocity Verlet for rigid blocks (docs/ARCHITECTURE.md, "The step"): a half kick with the forces of
 //! the last step and a drift (`Drift`), the force stages, then the second half
 //! kick (`Kick`). Rotation integrates the world angular momentum, so free spin
 //! conserves it exactly and the gyroscopic term needs no explicit treatment. The
@@ -14,8 +14,24 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
 use crate::model::angular_velocity;
+use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::World;
+
+/// Velocity Verlet itself: every scene has it, in two slots.
+pub const EFFECT: Effect = Effect {
+    id: EffectId::Integrate,
+    scene_key: "always",
+    energy: &[EnergyLine::Kinetic],
+    build,
+};
+
+fn build(_: &mut Setup<'_>) -> Result<Vec<Placed>, crate::scene::SceneError> {
+    Ok(vec![
+        Placed::new(Slot::Drift, Drift),
+        Placed::new(Slot::Kick, Kick),
+    ])
+}
 
 /// Blocks per rayon task: below this the pose update is not worth splitting.
 const CHUNK: usize = 256;
@@ -104,6 +120,10 @@ impl Stage for Drift {
         "integrate"
     }
 
+    fn timing_name(&self) -> &'static str {
+        "drift"
+    }
+
     fn run(&mut self, w: &mut World) -> Result<(), StageError> {
         let dt = w.dt;
         let h = 0.5 * dt;
@@ -153,6 +173,10 @@ pub struct Kick;
 impl Stage for Kick {
     fn name(&self) -> &'static str {
         "integrate"
+    }
+
+    fn timing_name(&self) -> &'static str {
+        "kick"
     }
 
     fn run(&mut self, w: &mut World) -> Result<(), StageError> {

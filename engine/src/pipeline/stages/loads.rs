@@ -3,8 +3,31 @@
 
 use nalgebra::Vector3;
 
+use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::World;
+
+/// `[[loads]]`: each load's force shared equally by the blocks it selects.
+pub const EFFECT: Effect = Effect {
+    id: EffectId::PointLoads,
+    scene_key: "loads",
+    energy: &[EnergyLine::Input],
+    build,
+};
+
+fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, crate::scene::SceneError> {
+    let mut loads = Vec::new();
+    for l in &s.scene.loads {
+        let blocks = crate::model::select(&s.world.blocks, &l.select)?;
+        let share = l.force / blocks.len() as f64;
+        loads.extend(blocks.into_iter().map(|b| (b, share)));
+    }
+    Ok(if loads.is_empty() {
+        Vec::new()
+    } else {
+        vec![Placed::new(Slot::Force, PointLoads::new(loads))]
+    })
+}
 
 pub struct PointLoads {
     /// `(block, force per block at full scale)`.

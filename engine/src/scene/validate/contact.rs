@@ -1,0 +1,38 @@
+//! `[contact]`: the restitution law, friction and the solver's iterations.
+
+use super::*;
+
+pub(super) fn contact(c: &Checker, r: &RawContact) -> R<ContactSpec> {
+    let p = |k: &str| at!["contact", k];
+    let restitution = match r.restitution.as_str() {
+        "constant" => RestitutionLaw::Constant(c.ratio(r.e, -1e-12, 1.0 + 1e-12, &p("e"), "")?),
+        "concrete" => {
+            let e_min = c.ratio(r.e_min, -1e-12, 1.0 + 1e-12, &p("e_min"), "")?;
+            let e_max = c.ratio(r.e_max, -1e-12, 1.0 + 1e-12, &p("e_max"), "")?;
+            if e_min > e_max {
+                return Err(c.err(&p("e_min"), "e_min exceeds e_max"));
+            }
+            RestitutionLaw::Concrete {
+                e_ref: c.ratio(r.e_ref, 0.0, 1.0 + 1e-12, &p("e_ref"), "")?,
+                v_ref: c.positive(r.v_ref_m_s, &p("v_ref_m_s"))?,
+                k: c.non_negative(r.exponent, &p("exponent"))?,
+                e_min,
+                e_max,
+            }
+        }
+        other => {
+            return Err(c.err(
+                &p("restitution"),
+                format!("unknown restitution law `{other}`: use \"concrete\" or \"constant\""),
+            ));
+        }
+    };
+    if r.max_iterations == 0 {
+        return Err(c.err(&p("max_iterations"), "must be at least 1"));
+    }
+    Ok(ContactSpec {
+        restitution,
+        friction: c.non_negative(r.friction, &p("friction"))?,
+        max_iterations: r.max_iterations,
+    })
+}
