@@ -9,8 +9,8 @@ stem="$(basename "$scene" .toml)"
 cargo build --release --bin rubble
 mkdir -p out
 ./target/release/rubble run "$scene" -o "out/$stem.h5" --force
-./target/release/rubble render "out/$stem.h5" --time 0 --out "out/$stem-start.png" --force
-./target/release/rubble render "out/$stem.h5" --out "out/$stem.png" --force
+./target/release/rubble render "out/$stem.h5" --time 0 -o "out/$stem-start.png" --force
+./target/release/rubble render "out/$stem.h5" -o "out/$stem.png" --force
 echo "recording out/$stem.h5; pictures out/$stem-start.png (t = 0), out/$stem.png (end)"
 echo "the rubble command is ./target/release/rubble (or put it on PATH: cargo install --path .);"
 echo "try: ./target/release/rubble view out/$stem.h5    ./target/release/rubble --help"

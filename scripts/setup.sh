@@ -23,6 +23,9 @@ fi
 command -v h5dump >/dev/null 2>&1 || need+=(hdf5-tools)
 # The recording tests read recordings back with h5py, as users do.
 /usr/bin/python3 -c 'import h5py' >/dev/null 2>&1 || need+=(python3-h5py)
+# The ParaView export test opens the series with VTK's own XML reader (VTK 9.1,
+# the generation of Debian's ParaView 5.11; python3-vtk9 is far lighter than paraview).
+/usr/bin/python3 -c 'import vtkmodules.vtkIOXML' >/dev/null 2>&1 || need+=(python3-vtk9)
 # Off-screen rendering without a GPU: Mesa's software rasterisers (llvmpipe, lavapipe).
 if ! ldconfig -p 2>/dev/null | grep -q libvulkan.so.1; then
     need+=(libvulkan1 mesa-vulkan-drivers)

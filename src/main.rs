@@ -26,6 +26,9 @@ mod cli;
 use clap::Parser;
 
 fn main() -> std::process::ExitCode {
+    // Before any thread: no stray "error: XDG_RUNTIME_DIR ..." line on renders.
+    // SAFETY: nothing but this thread exists yet.
+    unsafe { viewer::offscreen::ensure_runtime_dir() };
     // Bad arguments exit with 1 like every other refusal (clap's own 2 is the
     // status of a non-finite run); help and version still exit 0.
     let args = match cli::Cli::try_parse() {

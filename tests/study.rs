@@ -3,16 +3,20 @@
 
 mod common;
 
-use common::{rubble, succeed};
+use common::{rubble, succeed, succeed_both};
 
 #[test]
 fn quick_accuracy_study_writes_tables_and_a_plot() {
     let dir = tempfile::tempdir().unwrap();
-    succeed(
+    let (_, progress) = succeed_both(
         rubble()
             .args(["study", "accuracy", "--quick", "--out"])
             .arg(dir.path()),
     );
+    // Stderr is a pipe here: progress comes as plain lines, the last at 100 %.
+    assert!(progress.contains("study      0 %  case 1/"), "{progress}");
+    assert!(progress.contains("study    100 %  "), "{progress}");
+    assert!(progress.contains("study    done in "), "{progress}");
     let md = std::fs::read_to_string(dir.path().join("README.md")).unwrap();
     for want in [
         "cargo run --release --bin rubble -- study accuracy --quick",
@@ -143,14 +147,19 @@ fn intensity_study_reports_each_level_of_a_protocol() {
     let path = dir.path().join("table.toml");
     std::fs::write(&path, scene).unwrap();
     let table = dir.path().join("levels.md");
-    succeed(
+    let (_, progress) = succeed_both(
         rubble()
             .args(["study", "intensity"])
             .arg(&path)
-            .arg("--record-dir")
+            .arg("-o")
             .arg(dir.path())
             .arg("--table")
             .arg(&table),
+    );
+    // One run (the protocol), reported in plain lines up to its end.
+    assert!(
+        progress.contains("protocol 100 %  t = 3.00 s"),
+        "{progress}"
     );
     let md = std::fs::read_to_string(&table).unwrap();
     assert!(md.contains("| 0.05 | 0.0–1.5 |"), "{md}");

@@ -1,6 +1,8 @@
 //! `rubble export FILE.h5 --csv DIR`: the response histories, the energies and
 //! counters per frame, the events and the summary metrics as CSV files with the
 //! units in the headers, for spreadsheets and pandas (docs/results.md).
+//! `--paraview DIR` (or `--vtk`) writes the blocks as a ParaView time series
+//! ([`super::paraview`], docs/paraview.md).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -14,29 +16,44 @@ pub struct ExportArgs {
     /// The recording (.h5) to export.
     pub file: PathBuf,
     /// Folder to write the CSV files into (created if missing).
-    #[arg(long, value_name = "DIR")]
-    pub csv: PathBuf,
+    #[arg(long, value_name = "DIR", required_unless_present = "paraview")]
+    pub csv: Option<PathBuf>,
+    /// Folder to write a ParaView time series into (created if missing):
+    /// <name>.pvd, one .vtu of hexahedra per frame (docs/paraview.md).
+    #[arg(long, visible_alias = "vtk", value_name = "DIR")]
+    pub paraview: Option<PathBuf>,
 }
 
 /// File names written, in order.
 pub const FILES: [&str; 4] = ["histories.csv", "events.csv", "summary.csv", "storeys.csv"];
 
 pub fn run(args: ExportArgs) -> anyhow::Result<ExitCode> {
+    super::inputs::check_recording(&args.file)?;
     let rec = Recording::open(&args.file).with_context(|| "cannot export the recording")?;
-    std::fs::create_dir_all(&args.csv)
-        .with_context(|| format!("cannot create {}", args.csv.display()))?;
-    let files = [
-        histories(&rec)?,
-        events(&rec)?,
-        summary(&rec),
-        storeys(&rec)?,
-    ];
+    if let Some(dir) = &args.csv {
+        csv(&rec, dir)?;
+    }
+    if let Some(dir) = &args.paraview {
+        let (pvd, frames) = super::paraview::export(&rec, dir)?;
+        println!(
+            "wrote {} ({frames} time steps, {} blocks each)",
+            pvd.display(),
+            rec.header().model.blocks.len()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The CSV files of [`FILES`] in `dir`.
+fn csv(rec: &Recording, dir: &Path) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let files = [histories(rec)?, events(rec)?, summary(rec), storeys(rec)?];
     for (name, text) in FILES.iter().zip(files) {
-        let path = args.csv.join(name);
+        let path = dir.join(name);
         write(&path, &text)?;
         println!("wrote {}", path.display());
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(())
 }
 
 fn write(path: &Path, text: &str) -> anyhow::Result<()> {

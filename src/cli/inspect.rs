@@ -9,6 +9,7 @@ use anyhow::Context;
 use engine::record::{EventCause, MemberKind, Recording, RunSummary, SpringKind};
 
 pub fn run(file: &Path) -> anyhow::Result<ExitCode> {
+    super::inputs::check_recording(file)?;
     let recording = Recording::open(file).with_context(|| "cannot inspect the recording")?;
     print!("{}", report(&recording)?);
     Ok(ExitCode::SUCCESS)

@@ -9,6 +9,7 @@ use anyhow::Context;
 use engine::record::{FrameSink, Recorder, RecordingHeader};
 use engine::study::intensity::{self, FirstYield, Level, Outcome};
 
+use super::progress::{Progress, ProgressSink};
 use super::study::IntensityArgs;
 
 pub fn run(args: IntensityArgs) -> anyhow::Result<ExitCode> {
@@ -25,7 +26,9 @@ pub fn run(args: IntensityArgs) -> anyhow::Result<ExitCode> {
         println!("running    {label} -> {}", path.display());
         let r = Recorder::create(&path, header)?;
         recorded.push(path);
-        Ok(vec![Box::new(r) as Box<dyn FrameSink>])
+        let progress = Progress::new(label, args.quiet);
+        let progress = ProgressSink::new(progress, scene.end_time, header.output_interval);
+        Ok(vec![Box::new(r) as Box<dyn FrameSink>, Box::new(progress)])
     };
     let outcome = intensity::run(&scene, &args.levels, &mut recorder)?;
     let md = table(&outcome);

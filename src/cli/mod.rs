@@ -8,12 +8,15 @@ use clap::{Parser, Subcommand};
 mod applied_motion;
 pub mod bench;
 mod export;
+mod inputs;
 mod inspect;
 mod intensity;
 pub mod out;
 mod outcome;
 mod outputs;
+mod paraview;
 mod plot;
+mod progress;
 mod render;
 pub mod run;
 mod signals;
@@ -47,7 +50,8 @@ pub enum Command {
         /// The recording (.h5) to inspect.
         file: PathBuf,
     },
-    /// Write a recording's histories, events and summary as CSV files.
+    /// Write a recording's histories, events and summary as CSV files, or its
+    /// blocks as a ParaView time series.
     Export(export::ExportArgs),
     /// Show a recording in a window (or a scene, simulated live).
     View(view::ViewArgs),

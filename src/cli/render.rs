@@ -13,18 +13,22 @@ pub struct RenderArgs {
     /// Recording to draw (`rubble run` output, .h5).
     #[arg(required_unless_present = "bench")]
     pub file: Option<PathBuf>,
-    /// Instant to draw [s]; defaults to the last frame.
-    #[arg(long, conflicts_with = "every")]
+    /// Instant to draw [s]; defaults to the last frame (negative: settling,
+    /// `--time -0.5`).
+    #[arg(long, conflicts_with = "every", allow_negative_numbers = true)]
     pub time: Option<f64>,
     /// PNG to write for a single instant.
-    #[arg(long, default_value = "snap.png")]
+    #[arg(short, long = "output", alias = "out", default_value = "snap.png")]
     pub out: PathBuf,
     /// Draw a series, one image every DT seconds of the recording.
     #[arg(long, value_name = "DT", requires = "out_dir")]
     pub every: Option<f64>,
     /// Folder for the series' images (frame_00000.png, ...).
-    #[arg(long, value_name = "DIR")]
+    #[arg(long = "output-dir", alias = "out-dir", value_name = "DIR")]
     pub out_dir: Option<PathBuf>,
+    /// No progress for a series (bar on a terminal, plain lines otherwise).
+    #[arg(short, long)]
+    pub quiet: bool,
     /// With --every: also write an animated DIR/series.gif.
     #[arg(long, requires = "every")]
     pub gif: bool,
@@ -85,11 +89,14 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
     let Some(file) = args.file else {
         bail!("a recording file is required");
     };
+    super::inputs::check_recording(&file)?;
     let mut store = viewer::store::open_recording(&file, false)
         .with_context(|| format!("opening {}", file.display()))?;
     let overwrite = super::outputs::overwrite(args.force);
     if let Some(every) = args.every {
-        let dir = args.out_dir.expect("clap requires --out-dir with --every");
+        let dir = args
+            .out_dir
+            .expect("clap requires --output-dir with --every");
         let range = store
             .time_range()
             .context("the recording holds no frames")?;
@@ -99,11 +106,29 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
         if args.gif {
             names.push("series.gif".into());
         }
+        let decimals =
+            viewer::annotate::time_decimals(interval).max(viewer::annotate::time_decimals(every));
+        let mut progress = super::progress::Progress::new("render", args.quiet);
         let written = super::outputs::write_series(&dir, &names, overwrite, |staging| {
-            let drawn =
-                viewer::offscreen::render_series(&mut store, every, staging, args.gif, &options)?;
+            let drawn = viewer::offscreen::render_series_reporting(
+                &mut store,
+                every,
+                staging,
+                args.gif,
+                &options,
+                &mut |done, total, t| {
+                    progress.update(
+                        done as f64 / total as f64,
+                        &format!(
+                            "frame {done}/{total}  {}",
+                            viewer::annotate::format_time(t, decimals)
+                        ),
+                    )
+                },
+            )?;
             Ok(drawn)
         })?;
+        progress.finish();
         println!("wrote {} files to {}", written.len(), dir.display());
         if args.mp4 {
             // Real time where the interval allows, like the GIF.

@@ -6,12 +6,12 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
 use anyhow::Context;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use engine::pipeline::Simulation;
 use engine::record::{FrameSink, Overwrite, Recorder, RunStatus, RunSummary};
 
 use super::outputs;
+use super::progress::Progress;
 
 #[derive(clap::Args, Debug)]
 pub struct RunArgs {
@@ -21,7 +21,7 @@ pub struct RunArgs {
     /// out/<scene name>-2.h5, -3, ... when that is taken.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
-    /// No progress bar.
+    /// No progress (bar on a terminal, plain lines otherwise).
     #[arg(short, long)]
     pub quiet: bool,
     /// Replace an existing recording (and debris map) once the new one is complete.
@@ -69,17 +69,23 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
 
     let stop = stop_on_ctrl_c();
     print_header(&scene.name, &sim);
-    let bar = progress_bar(args.quiet);
+    let mut bar = Progress::new("run", args.quiet);
+    let decimals = viewer::annotate::time_decimals(scene.output_interval);
     let summary = sim.run(&mut sinks, &stop, &mut |p| {
         let span = p.end_time - p.start_time;
-        bar.set_position((((p.time - p.start_time) / span).clamp(0.0, 1.0) * 1000.0) as u64);
         let rate = p.steps as f64 / p.wall_seconds.max(1e-9);
-        bar.set_message(format!(
-            "t = {:7.3} s  {:>9.0} steps/s  {} springs broken",
-            p.time, rate, p.broken_springs
-        ));
+        bar.update(
+            (p.time - p.start_time) / span,
+            &format!(
+                "{}  step {}  {:.0} steps/s  {} springs broken",
+                viewer::annotate::format_time(p.time, decimals),
+                p.steps,
+                rate,
+                p.broken_springs
+            ),
+        );
     });
-    bar.finish_and_clear();
+    bar.finish();
     let mut finished = Ok(());
     for s in sinks {
         finished = finished.and(s.finish(&summary));
@@ -159,19 +165,6 @@ pub fn exit_code(status: &RunStatus) -> ExitCode {
         RunStatus::NonFinite { .. } => ExitCode::from(2),
         RunStatus::RecordingFailed { .. } => ExitCode::from(EXIT_WRITE_FAILED),
     }
-}
-
-fn progress_bar(quiet: bool) -> ProgressBar {
-    if quiet {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(1000);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:30} {percent:>3}%  eta {eta:>4}  {msg}")
-            .expect("static template")
-            .progress_chars("=> "),
-    );
-    bar
 }
 
 pub fn print_header(name: &str, sim: &Simulation) {

@@ -10,6 +10,7 @@ use anyhow::Context;
 use engine::study::{self, Case, ExampleSource, Outcome, Sweep};
 
 use super::plot;
+use super::progress::Progress;
 
 #[derive(clap::Subcommand, Debug)]
 pub enum StudyCommand {
@@ -34,11 +35,20 @@ pub struct IntensityArgs {
     )]
     pub levels: Vec<f64>,
     /// Folder for the recordings (<scene>-protocol.h5 or <scene>-<pga>g.h5).
-    #[arg(long, default_value = "out")]
+    #[arg(
+        short = 'o',
+        long = "output",
+        alias = "record-dir",
+        value_name = "DIR",
+        default_value = "out"
+    )]
     pub record_dir: PathBuf,
     /// Markdown table of the levels to write (printed in any case).
     #[arg(long)]
     pub table: Option<PathBuf>,
+    /// No progress (bar on a terminal, plain lines otherwise).
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 #[derive(clap::Args, Debug)]
@@ -55,9 +65,18 @@ pub struct AccuracyArgs {
     /// Folder of the bundled scenes, for --examples.
     #[arg(long, default_value = "models")]
     pub models: PathBuf,
-    /// Folder for README.md and the plot.
-    #[arg(short, long, default_value = "docs/accuracy-cost")]
+    /// Folder for README.md and the plot (the published study is
+    /// docs/accuracy-cost: `-o docs/accuracy-cost` replaces it).
+    #[arg(
+        short,
+        long = "output",
+        alias = "out",
+        default_value = "out/accuracy-cost"
+    )]
     pub out: PathBuf,
+    /// No progress (bar on a terminal, plain lines otherwise).
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 /// Names of the plots beside the reports.
@@ -87,7 +106,12 @@ fn accuracy(args: AccuracyArgs) -> anyhow::Result<ExitCode> {
     };
     let started = Instant::now();
     let mut runs: Vec<(Case, Outcome)> = Vec::with_capacity(cases.len());
+    let mut progress = Progress::new("study", args.quiet);
     for (k, case) in cases.iter().enumerate() {
+        progress.update(
+            k as f64 / cases.len() as f64,
+            &format!("case {}/{}: {}", k + 1, cases.len(), case.problem.title()),
+        );
         // A setting that two groups share (the base) runs once.
         let done = runs.iter().find(|(c, _)| c.same_run(case));
         let o = match done {
@@ -96,7 +120,7 @@ fn accuracy(args: AccuracyArgs) -> anyhow::Result<ExitCode> {
                 Ok(o) => o,
                 // A run that blows up is a result of the study, not its end.
                 Err(e @ study::StudyError::Run { .. }) => {
-                    println!("        {e}");
+                    progress.suspend(|| println!("        {e}"));
                     Outcome::stopped(case)
                 }
                 Err(e) => {
@@ -114,22 +138,27 @@ fn accuracy(args: AccuracyArgs) -> anyhow::Result<ExitCode> {
         } else {
             format!("error {:+9.4} %", o.error * 100.0)
         };
-        println!(
-            "[{:>2}/{}] {:<36} {:<44} {result}  {:7.2} s",
-            k + 1,
-            cases.len(),
-            case.problem.title(),
-            study::report::setting_of(case),
-            o.wall_seconds
-        );
+        progress.suspend(|| {
+            println!(
+                "[{:>2}/{}] {:<36} {:<44} {result}  {:7.2} s",
+                k + 1,
+                cases.len(),
+                case.problem.title(),
+                study::report::setting_of(case),
+                o.wall_seconds
+            )
+        });
         runs.push((*case, o));
     }
+    progress.update(1.0, &format!("{} cases run", cases.len()));
+    progress.finish();
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     let command = format!(
-        "cargo run --release --bin rubble -- study accuracy{}{}",
+        "cargo run --release --bin rubble -- study accuracy{}{} -o {}",
         if args.examples { " --examples" } else { "" },
-        if args.quick { " --quick" } else { "" }
+        if args.quick { " --quick" } else { "" },
+        args.out.display()
     );
     let (md, report, png) = if args.examples {
         study::examples::against_finest(&mut runs);

@@ -51,6 +51,7 @@ pub fn run(args: ViewArgs) -> anyhow::Result<ExitCode> {
     if file.extension().is_some_and(|e| e == "toml") {
         return live(&file, args.output, options);
     }
+    super::inputs::check_recording(&file)?;
     let store = viewer::store::open_recording(&file, args.follow)
         .with_context(|| format!("opening {}", file.display()))?;
     run_replay(store, options)?;

@@ -23,6 +23,15 @@ pub fn succeed(cmd: &mut Command) -> String {
     stdout
 }
 
+/// [`succeed`], returning standard output and standard error.
+pub fn succeed_both(cmd: &mut Command) -> (String, String) {
+    let res: Output = cmd.output().unwrap();
+    let stdout = String::from_utf8_lossy(&res.stdout).into_owned();
+    let stderr = String::from_utf8_lossy(&res.stderr).into_owned();
+    assert!(res.status.success(), "{stdout}\n{stderr}");
+    (stdout, stderr)
+}
+
 /// Starts `rubble run -q SCENE -o OUT` with its output piped, to be stopped or
 /// read while it runs.
 pub fn spawn_run(scene: &Path, out: &Path) -> Child {

@@ -85,6 +85,45 @@ pub struct OffscreenRenderer {
     scene: SceneRenderer,
 }
 
+/// Gives the process a private `XDG_RUNTIME_DIR` when it has none (or one
+/// that is not an absolute path), as in a shell without a login session, a
+/// container or CI. Call it first thing in `main`, before any thread exists.
+///
+/// Why: Mesa's Vulkan device-selection layer asks the Wayland compositor which
+/// GPU it uses whenever a program enables the Wayland surface extension, as
+/// wgpu does on Linux even off-screen; libwayland then prints "error:
+/// XDG_RUNTIME_DIR is invalid or not set in the environment" on every render
+/// that otherwise succeeds. With a private, empty runtime directory the probe
+/// finds no compositor and fails quietly, while real errors still print. An
+/// existing valid `XDG_RUNTIME_DIR` is left as it is. The directory is
+/// `<temp dir>/rubble-runtime-<uid>`, mode 0700, as the XDG base-directory
+/// specification asks; if it cannot be made (or belongs to someone else),
+/// nothing is changed.
+///
+/// # Safety
+///
+/// It may set an environment variable: no other thread may exist (or read or
+/// write the environment) while it runs.
+pub unsafe fn ensure_runtime_dir() {
+    use std::os::unix::fs::{DirBuilderExt as _, MetadataExt as _, PermissionsExt as _};
+    let valid = std::env::var_os("XDG_RUNTIME_DIR")
+        .is_some_and(|d| Path::new(&d).is_absolute() && Path::new(&d).is_dir());
+    if valid {
+        return;
+    }
+    let Ok(uid) = std::fs::metadata("/proc/self").map(|m| m.uid()) else {
+        return;
+    };
+    let dir = std::env::temp_dir().join(format!("rubble-runtime-{uid}"));
+    let _ = std::fs::DirBuilder::new().mode(0o700).create(&dir);
+    let private = std::fs::symlink_metadata(&dir)
+        .is_ok_and(|m| m.is_dir() && m.uid() == uid && m.permissions().mode() & 0o077 == 0);
+    if private {
+        // SAFETY: the caller guarantees that no other thread exists.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
+    }
+}
+
 impl OffscreenRenderer {
     pub fn new(width: u32, height: u32) -> Result<Self, RenderError> {
         let gpu = Gpu::headless()?;
@@ -303,6 +342,19 @@ pub fn render_series(
     gif: bool,
     options: &RenderOptions,
 ) -> Result<Vec<PathBuf>, OffscreenError> {
+    render_series_reporting(store, every, out_dir, gif, options, &mut |_, _, _| {})
+}
+
+/// [`render_series`], calling `on_frame(done, total, time)` after each image
+/// is written (for a progress report).
+pub fn render_series_reporting(
+    store: &mut FrameStore,
+    every: f64,
+    out_dir: &Path,
+    gif: bool,
+    options: &RenderOptions,
+    on_frame: &mut dyn FnMut(usize, usize, f64),
+) -> Result<Vec<PathBuf>, OffscreenError> {
     let range = store.time_range().ok_or(StoreError::NoFrames)?;
     let times = series_times(range, every)?;
     std::fs::create_dir_all(out_dir).map_err(|source| OffscreenError::Io {
@@ -332,6 +384,7 @@ pub fn render_series(
         if let Some((w, _)) = gif_writer.as_mut() {
             w.push(&image)?;
         }
+        on_frame(k + 1, times.len(), t);
     }
     if let Some((_, path)) = gif_writer {
         written.push(path);
