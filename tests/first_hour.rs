@@ -143,11 +143,8 @@ fn a_first_session_prints_progress_clean_stderr_and_clear_errors() {
         err.contains("HDF5 file (a recording?), not a scene") && !err.contains("UTF-8"),
         "{err}"
     );
-    for args in [
-        vec!["render"],
-        vec!["inspect"],
-        vec!["export", "--csv", "csv"],
-    ] {
+    let commands: [&[&str]; 3] = [&["render"], &["inspect"], &["export", "--csv", "csv"]];
+    for args in commands {
         let err = fails(rubble().args(&args[..1]).arg(&scene).args(&args[1..]));
         assert!(
             err.contains("is a scene") && err.contains("rubble run"),
