@@ -191,3 +191,71 @@ fn mp4_without_ffmpeg_is_skipped_with_a_warning() {
     assert!(series.join("frame_00000.png").exists());
     assert!(!series.join("series.mp4").exists());
 }
+
+#[test]
+fn render_hides_what_the_window_would_hide() {
+    let dir = tempfile::tempdir().unwrap();
+    let rec = dir.path().join("run.h5");
+    write_recording(&rec);
+    let rec = rec.to_str().unwrap();
+    let png = |name: &str, extra: &[&str]| {
+        let path = dir.path().join(name);
+        let mut args = vec![
+            "render",
+            rec,
+            "--out",
+            path.to_str().unwrap(),
+            "--time",
+            "0",
+        ];
+        args.extend_from_slice(&["--width", "320", "--height", "180", "--clean"]);
+        args.extend_from_slice(&["--camera", "front", "--colour", "kind"]);
+        args.extend_from_slice(extra);
+        let out = rubble(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        (
+            viewer::offscreen::read_png(&path).unwrap(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    // Columns (blue) left and right of the middle, x = 0 and x = 5 m of a 5 m bay.
+    let blue = |img: &viewer::offscreen::Image, right: bool| {
+        (0..img.height)
+            .flat_map(|y| (0..img.width).map(move |x| (x, y)))
+            .filter(|&(x, _)| (x >= img.width / 2) == right)
+            .filter(|&(x, y)| {
+                let p = img.pixel(x, y);
+                p[2] as i32 > p[0] as i32 + 60
+            })
+            .count()
+    };
+    let (full, _) = png("full.png", &[]);
+    let (cut, _) = png("cut.png", &["--section", "x=2.5"]);
+    assert!(blue(&full, false) > 100 && blue(&full, true) > 100);
+    assert_eq!(blue(&cut, true), 0, "columns beyond x = 2.5 m are drawn");
+    assert!(blue(&cut, false) > 100, "columns before the plane are gone");
+    let (flipped, _) = png("flipped.png", &["--section", "-x=2.5"]);
+    assert!(blue(&flipped, true) > 100 && blue(&flipped, false) == 0);
+    let (no_columns, _) = png("slabs.png", &["--hide-kind", "column"]);
+    assert_eq!(blue(&no_columns, false) + blue(&no_columns, true), 0);
+    let (upper, _) = png("upper.png", &["--storeys", "2"]);
+    assert!(blue(&upper, false) < blue(&full, false));
+    let (_, warned) = png("none.png", &["--hide-kind", "column,slab"]);
+    assert!(warned.contains("hide every block"), "{warned}");
+
+    for (flag, value, says) in [
+        ("--storeys", "3", "storey 3 is not in the model"),
+        ("--storeys", "2-1", "backwards"),
+        ("--section", "w=1", "axis \"w\""),
+        ("--hide-kind", "wall", "member kind \"wall\""),
+    ] {
+        let out = rubble(&["render", rec, "--out", "/tmp/never.png", flag, value]);
+        assert!(!out.status.success(), "{flag} {value} accepted");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{flag} {value}: {err}");
+    }
+}

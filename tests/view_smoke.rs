@@ -58,3 +58,28 @@ fn live_scene_is_shown_and_recorded() {
         "the live run's summary was not written"
     );
 }
+
+#[test]
+fn window_starts_with_filters_and_rejects_bad_ones() {
+    // The filters are checked before the window opens: no display needed.
+    let out = Command::new(env!("CARGO_BIN_EXE_rubble"))
+        .args(["view", "--demo", "--storeys", "9", "--smoke-test", "1"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("storey 9 is not in the model"), "{err}");
+    if has_display() {
+        view(&[
+            "--demo",
+            "--smoke-test",
+            "5",
+            "--hide-kind",
+            "slab",
+            "--storeys",
+            "1-2",
+            "--section",
+            "-x=4",
+        ]);
+    }
+}

@@ -1,12 +1,55 @@
 //! `rubble render`: off-screen images of a recording, one instant or a series.
 
+use std::collections::BTreeSet;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, bail};
 use clap::Args;
+use engine::record::MemberKind;
 use viewer::camera::CameraSpec;
+use viewer::filter::{BlockFilter, SectionPlane};
 use viewer::{ColourMode, RenderOptions};
+
+/// What to hide, as the window's "show" panel does; `rubble render` and
+/// `rubble view` take the same flags.
+#[derive(Args, Clone, Debug, Default)]
+pub struct FilterArgs {
+    /// Hide these member kinds, comma-separated: column, beam, joint, slab,
+    /// foundation.
+    #[arg(long, value_name = "KIND,...", value_delimiter = ',', value_parser = viewer::filter::parse_kind)]
+    pub hide_kind: Vec<MemberKind>,
+    /// Draw only these storeys: "1,3", "2-4" or both ("0,2-3"; 0 = foundations,
+    /// floor blocks of level k belong to storey k).
+    #[arg(long, value_name = "LIST", value_parser = viewer::filter::parse_storeys)]
+    pub storeys: Option<BTreeSet<u32>>,
+    /// Section plane: "x=3.5" hides the blocks whose centre lies beyond x = 3.5 m,
+    /// "-x=3.5" those before it; axes x, y, z.
+    #[arg(long, value_name = "AXIS=POS", allow_hyphen_values = true)]
+    pub section: Option<SectionPlane>,
+}
+
+impl FilterArgs {
+    pub fn filter(&self) -> BlockFilter {
+        let mut f = BlockFilter {
+            storeys: self.storeys.clone(),
+            section: self.section,
+            ..BlockFilter::default()
+        };
+        for &k in &self.hide_kind {
+            f.set_kind_shown(k, false);
+        }
+        f
+    }
+
+    /// The filter, checked against the model of `store`.
+    pub fn filter_for(&self, store: &viewer::FrameStore) -> anyhow::Result<BlockFilter> {
+        let f = self.filter();
+        f.check(&store.header().model)
+            .map_err(|e| anyhow::anyhow!("--storeys: {e}"))?;
+        Ok(f)
+    }
+}
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
@@ -62,10 +105,12 @@ pub struct RenderArgs {
     /// Replace existing pictures (each once the new one is complete).
     #[arg(long)]
     pub force: bool,
+    #[command(flatten)]
+    pub show: FilterArgs,
 }
 
 pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
-    let options = RenderOptions {
+    let mut options = RenderOptions {
         width: args.width,
         height: args.height,
         camera: args.camera,
@@ -73,6 +118,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
         edges: !args.no_edges,
         annotate: !args.clean,
         orthographic: args.orthographic,
+        filter: BlockFilter::default(),
     };
     if args.bench {
         let r = viewer::offscreen::bench(args.blocks, args.width, args.height, 5)?;
@@ -87,6 +133,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
     };
     let mut store = viewer::store::open_recording(&file, false)
         .with_context(|| format!("opening {}", file.display()))?;
+    options.filter = args.show.filter_for(&store)?;
     let overwrite = super::outputs::overwrite(args.force);
     if let Some(every) = args.every {
         let dir = args.out_dir.expect("clap requires --out-dir with --every");
@@ -123,6 +170,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
                 .map(|r| r.1)
                 .context("the recording holds no frames")?,
         };
+        warn_if_all_hidden(&mut store, time, &options.filter);
         super::outputs::check(&[&args.out], std::slice::from_ref(&file), overwrite)?;
         super::outputs::write_atomically(&args.out, overwrite, |partial| {
             Ok(viewer::offscreen::render_png(
@@ -137,4 +185,22 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// A warning when the filters leave nothing to draw at `time` (the picture would
+/// show the ground alone).
+fn warn_if_all_hidden(store: &mut viewer::FrameStore, time: f64, filter: &BlockFilter) {
+    if !filter.is_active() {
+        return;
+    }
+    let Ok(snapshot) = store.snapshot(time) else {
+        return;
+    };
+    let model = &store.header().model;
+    if viewer::filter::visible_blocks(model, &snapshot, filter)
+        .next()
+        .is_none()
+    {
+        eprintln!("warning: --hide-kind, --storeys and --section hide every block");
+    }
 }

@@ -30,6 +30,9 @@ pub struct ViewArgs {
     /// Draw this many frames, then exit (checks that the window works).
     #[arg(long, value_name = "FRAMES")]
     pub smoke_test: Option<u32>,
+    /// What to hide at the start (the "show" panel changes it later).
+    #[command(flatten)]
+    pub show: super::render::FilterArgs,
 }
 
 pub fn run(args: ViewArgs) -> anyhow::Result<ExitCode> {
@@ -37,6 +40,7 @@ pub fn run(args: ViewArgs) -> anyhow::Result<ExitCode> {
         title: "rubble".into(),
         follow: args.follow,
         frames: args.smoke_test,
+        filter: viewer::filter::BlockFilter::default(),
     };
     let Some(file) = args.file else {
         let header = viewer::synthetic::building(3, 4, 2);
@@ -44,15 +48,17 @@ pub fn run(args: ViewArgs) -> anyhow::Result<ExitCode> {
         let store =
             viewer::FrameStore::new(Box::new(viewer::store::MemorySource::new(header, frames)));
         options.title = "rubble — demo".into();
+        options.filter = args.show.filter_for(&store)?;
         run_replay(store, options)?;
         return Ok(ExitCode::SUCCESS);
     };
     options.title = format!("rubble — {}", file.display());
     if file.extension().is_some_and(|e| e == "toml") {
-        return live(&file, args.output, options);
+        return live(&file, args.output, &args.show, options);
     }
     let store = viewer::store::open_recording(&file, args.follow)
         .with_context(|| format!("opening {}", file.display()))?;
+    options.filter = args.show.filter_for(&store)?;
     run_replay(store, options)?;
     Ok(ExitCode::SUCCESS)
 }
@@ -60,15 +66,26 @@ pub fn run(args: ViewArgs) -> anyhow::Result<ExitCode> {
 /// Simulates `scene` on a thread, recording it and streaming it to the window;
 /// the window sends pause, resume, removals and stop back. Closing the window
 /// stops the run; the recording is complete up to that instant.
-fn live(scene: &Path, output: Option<PathBuf>, options: WindowOptions) -> anyhow::Result<ExitCode> {
+fn live(
+    scene: &Path,
+    output: Option<PathBuf>,
+    show: &super::render::FilterArgs,
+    mut options: WindowOptions,
+) -> anyhow::Result<ExitCode> {
     let scene_file = scene;
     let scene = engine::scene::load(scene_file)?;
     let model = engine::model::Model::from_scene(&scene);
     let mut sim = Simulation::new(&scene, model)?;
+    options.filter = show.filter();
+    options
+        .filter
+        .check(&sim.header().model)
+        .map_err(|e| anyhow!("--storeys: {e}"))?;
     let output = output.unwrap_or_else(|| batch::default_output(scene_file));
     let recorder = batch::create_recorder(&output, &sim)?;
     let (frames_tx, frames_rx) = crossbeam_channel::unbounded();
     let (commands_tx, commands_rx) = crossbeam_channel::unbounded();
+    let (progress_tx, progress_rx) = crossbeam_channel::unbounded();
     sim.listen(commands_rx);
     let sink = ChannelSink::new(frames_tx, sim.header())?;
     batch::print_header(&scene.name, &sim);
@@ -76,7 +93,10 @@ fn live(scene: &Path, output: Option<PathBuf>, options: WindowOptions) -> anyhow
     let (report_scene, report_output) = (scene.clone(), output.clone());
     let engine = std::thread::spawn(move || {
         let mut sinks: Vec<Box<dyn FrameSink>> = vec![Box::new(recorder), Box::new(sink)];
-        let summary = sim.run(&mut sinks, &flag, &mut |_| {});
+        // For the window's progress bar; it is gone once the window closes.
+        let summary = sim.run(&mut sinks, &flag, &mut |p| {
+            let _ = progress_tx.send(*p);
+        });
         let mut finished = Ok(());
         for s in sinks {
             match s.finish(&summary) {
@@ -94,7 +114,7 @@ fn live(scene: &Path, output: Option<PathBuf>, options: WindowOptions) -> anyhow
         }
         (sim, summary, finished)
     });
-    let shown = run_live(frames_rx, commands_tx, options);
+    let shown = run_live(frames_rx, commands_tx, progress_rx, options);
     let (sim, summary, finished) = engine
         .join()
         .map_err(|_| anyhow!("the simulation thread panicked"))?;

@@ -26,6 +26,9 @@ pub struct Caption<'a> {
     /// Highest storey in the model (the storey legend).
     pub max_storey: u32,
     pub camera: &'a Camera,
+    /// A line under the time saying what is hidden (section plane, member kinds,
+    /// storeys), so a filtered picture is not mistaken for the whole model.
+    pub note: Option<String>,
 }
 
 /// Decimals that print times on a grid of `interval` seconds exactly: 0.1 → 1,
@@ -174,15 +177,20 @@ impl Canvas<'_, '_> {
         self.font.as_scaled(PxScale::from(size)).height()
     }
 
-    /// Title and time in a panel at the top left.
+    /// Title, time and the note on what is hidden in a panel at the top left.
     fn title_block(&mut self, caption: &Caption, margin: f32, unit: f32) {
         let (big, small) = (22.0 * unit, 17.0 * unit);
         let time = format_time(caption.time, caption.time_decimals);
+        let note_size = 14.0 * unit;
         let pad = 6.0 * unit;
-        let w = self
+        let mut w = self
             .text_width(caption.title, big)
             .max(self.text_width(&time, small));
-        let h = self.line_height(big) + self.line_height(small);
+        let mut h = self.line_height(big) + self.line_height(small);
+        if let Some(note) = &caption.note {
+            w = w.max(self.text_width(note, note_size));
+            h += self.line_height(note_size);
+        }
         self.fill(
             margin,
             margin,
@@ -194,6 +202,10 @@ impl Canvas<'_, '_> {
         self.text(caption.title, margin + pad, margin + pad, big, INK);
         let y = margin + pad + self.line_height(big);
         self.text(&time, margin + pad, y, small, INK);
+        if let Some(note) = &caption.note {
+            let y = y + self.line_height(small);
+            self.text(note, margin + pad, y, note_size, INK);
+        }
     }
 
     /// The legend of the colour mode in a panel at the top right.

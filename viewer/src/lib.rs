@@ -10,6 +10,8 @@ pub mod app;
 pub mod camera;
 pub mod colour;
 pub mod damage;
+pub mod filter;
+pub mod follow;
 pub mod movie;
 pub mod offscreen;
 pub mod picking;

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 
 use crate::camera::{Camera, CameraSpec, NamedView};
 use crate::colour::ColourMode;
+use crate::filter::BlockFilter;
 use crate::render::{Gpu, OffscreenTarget, RenderError, SceneRenderer, View};
 use crate::scene;
 use crate::store::{FrameStore, StoreError};
@@ -30,7 +31,7 @@ pub enum OffscreenError {
 }
 
 /// What to draw and how big.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct RenderOptions {
     pub width: u32,
     pub height: u32,
@@ -42,6 +43,8 @@ pub struct RenderOptions {
     pub annotate: bool,
     /// Parallel projection instead of perspective.
     pub orthographic: bool,
+    /// Member kinds, storeys and section plane hidden, as in the window.
+    pub filter: BlockFilter,
 }
 
 impl Default for RenderOptions {
@@ -54,6 +57,7 @@ impl Default for RenderOptions {
             edges: true,
             annotate: true,
             orthographic: false,
+            filter: BlockFilter::default(),
         }
     }
 }
@@ -135,7 +139,13 @@ impl OffscreenRenderer {
     ) -> Result<Image, OffscreenError> {
         let snapshot = store.snapshot(time)?;
         let model = &store.header().model;
-        let blocks = scene::block_instances(model, &snapshot, options.colour, &HashSet::new());
+        let blocks = scene::block_instances(
+            model,
+            &snapshot,
+            options.colour,
+            &HashSet::new(),
+            &options.filter,
+        );
         let bounds = recording_bounds(store)?;
         let mut image = self.render_instances(&blocks, camera, &bounds, options)?;
         if options.annotate {
@@ -153,6 +163,7 @@ impl OffscreenRenderer {
                     .max()
                     .unwrap_or(0),
                 camera,
+                note: options.filter.describe(),
             };
             crate::annotate::annotate(&mut image, &caption);
         }

@@ -40,11 +40,14 @@ pub fn ray_box(origin: Vec3, dir: Vec3, b: &PickBox) -> Option<f32> {
     Some(t_near.max(0.0))
 }
 
-/// Index of the nearest box hit by the ray.
-pub fn pick(origin: Vec3, dir: Vec3, boxes: impl IntoIterator<Item = PickBox>) -> Option<usize> {
+/// Index of the nearest box hit by the ray, boxes given with their indices.
+pub fn pick(
+    origin: Vec3,
+    dir: Vec3,
+    boxes: impl IntoIterator<Item = (usize, PickBox)>,
+) -> Option<usize> {
     boxes
         .into_iter()
-        .enumerate()
         .filter_map(|(i, b)| ray_box(origin, dir, &b).map(|t| (i, t)))
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(i, _)| i)
@@ -65,12 +68,14 @@ mod tests {
     #[test]
     fn nearest_of_two_boxes_in_line_is_picked() {
         let boxes = [
-            unit(Vec3::new(5.0, 0.0, 0.0)),
-            unit(Vec3::new(2.0, 0.0, 0.0)),
+            (0, unit(Vec3::new(5.0, 0.0, 0.0))),
+            (1, unit(Vec3::new(2.0, 0.0, 0.0))),
         ];
         assert_eq!(pick(Vec3::ZERO, Vec3::X, boxes), Some(1));
         assert_eq!(pick(Vec3::ZERO, -Vec3::X, boxes), None);
         assert_eq!(pick(Vec3::new(0.0, 2.0, 0.0), Vec3::X, boxes), None);
+        // A box left out (hidden) is seen through: the one behind it is picked.
+        assert_eq!(pick(Vec3::ZERO, Vec3::X, [boxes[0]]), Some(0));
     }
 
     #[test]

@@ -8,62 +8,56 @@ use glam::Vec3;
 
 use crate::camera::Bounds;
 use crate::colour::{ColourMode, block_colours};
+use crate::filter::{BlockFilter, visible_blocks};
 use crate::picking::PickBox;
 use crate::render::{BlockInstance, Ground};
 use crate::store::Snapshot;
 
-/// One instance per block, coloured by `mode`; blocks in `selected` are highlighted.
+/// One instance per block that `filter` shows, coloured by `mode`; blocks in
+/// `selected` are highlighted.
 pub fn block_instances(
     model: &ModelRecord,
     snapshot: &Snapshot,
     mode: ColourMode,
     selected: &HashSet<usize>,
+    filter: &BlockFilter,
 ) -> Vec<BlockInstance> {
     let colours = block_colours(mode, model, &snapshot.frame, &snapshot.velocities);
-    model
-        .blocks
-        .iter()
-        .enumerate()
-        .filter_map(|(i, b)| {
-            // Blocks destroyed by a blast are gone from the picture.
-            if snapshot.frame.block_state.get(i)
-                == Some(&(engine::record::BlockState::Removed as u8))
-            {
-                return None;
-            }
-            let p = snapshot.positions.get(i)?;
-            let q = snapshot.orientations.get(i)?;
+    visible_blocks(model, snapshot, filter)
+        .map(|i| {
             let c = colours[i];
-            Some(BlockInstance {
-                centre: p.map(|v| v as f32),
-                half_extents: b.half_extents.map(|v| v as f32),
-                orientation: q.map(|v| v as f32),
+            BlockInstance {
+                centre: snapshot.positions[i].map(|v| v as f32),
+                half_extents: model.blocks[i].half_extents.map(|v| v as f32),
+                orientation: snapshot.orientations[i].map(|v| v as f32),
                 colour: [
                     c[0],
                     c[1],
                     c[2],
                     if selected.contains(&i) { 1.0 } else { 0.0 },
                 ],
-            })
+            }
         })
-        .filter(|inst| inst.centre.iter().all(|v| v.is_finite()))
         .collect()
 }
 
-/// Boxes for picking, index for index with the model's blocks.
+/// Boxes for picking, each with its block's index: the blocks drawn and no others.
 pub fn pick_boxes<'a>(
     model: &'a ModelRecord,
     snapshot: &'a Snapshot,
-) -> impl Iterator<Item = PickBox> + 'a {
-    model
-        .blocks
-        .iter()
-        .zip(snapshot.positions.iter().zip(&snapshot.orientations))
-        .map(|(b, (p, q))| PickBox {
-            centre: Vec3::from_array(p.map(|v| v as f32)),
-            orientation: glam::Quat::from_array(q.map(|v| v as f32)).normalize(),
-            half_extents: Vec3::from_array(b.half_extents.map(|v| v as f32)),
-        })
+    filter: &'a BlockFilter,
+) -> impl Iterator<Item = (usize, PickBox)> + 'a {
+    visible_blocks(model, snapshot, filter).map(|i| {
+        let (p, q) = (snapshot.positions[i], snapshot.orientations[i]);
+        (
+            i,
+            PickBox {
+                centre: Vec3::from_array(p.map(|v| v as f32)),
+                orientation: glam::Quat::from_array(q.map(|v| v as f32)).normalize(),
+                half_extents: Vec3::from_array(model.blocks[i].half_extents.map(|v| v as f32)),
+            },
+        )
+    })
 }
 
 /// Bounds of blocks at the given positions (each block as its bounding sphere).

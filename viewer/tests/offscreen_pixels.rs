@@ -75,6 +75,7 @@ fn options(width: u32, height: u32, camera: CameraSpec) -> RenderOptions {
         edges: true,
         annotate: false,
         orthographic: false,
+        filter: Default::default(),
     }
 }
 

@@ -84,15 +84,22 @@ pub enum Action {
     First,
     Last,
     View(NamedView),
+    ToggleOrthographic,
+    ToggleFollow,
+    ClearMeasure,
     ToggleHelp,
 }
 
 /// The shortcuts, as the help overlay lists them.
-pub const SHORTCUTS: [(&str, &str); 6] = [
+pub const SHORTCUTS: [(&str, &str); 10] = [
     ("Space", "play / pause"),
     ("Left, Right", "previous / next frame"),
     ("Home, End", "first / last frame"),
     ("1, 2, 3, 4", "iso, front, side, top view"),
+    ("O", "orthographic / perspective"),
+    ("F", "follow the debris (a pan stops it)"),
+    ("Shift + click", "measure: the distance between two blocks"),
+    ("Esc", "clear the measure"),
     ("F1 or H", "show / hide this help"),
     (
         "mouse",
@@ -112,6 +119,9 @@ pub fn actions(input: &egui::InputState) -> Vec<Action> {
         (Key::Num2, Action::View(NamedView::Front)),
         (Key::Num3, Action::View(NamedView::Side)),
         (Key::Num4, Action::View(NamedView::Top)),
+        (Key::O, Action::ToggleOrthographic),
+        (Key::F, Action::ToggleFollow),
+        (Key::Escape, Action::ClearMeasure),
         (Key::F1, Action::ToggleHelp),
         (Key::H, Action::ToggleHelp),
     ];
@@ -137,6 +147,9 @@ pub fn apply(state: &mut ViewerState, action: Action) {
             }
         }
         Action::View(v) => state.set_view(v, state.viewport_aspect),
+        Action::ToggleOrthographic => state.camera.orthographic = !state.camera.orthographic,
+        Action::ToggleFollow => state.toggle_follow(),
+        Action::ClearMeasure => state.measure.clear(),
         Action::ToggleHelp => state.show_help = !state.show_help,
     }
 }
@@ -223,6 +236,9 @@ mod tests {
             vec![Action::Step { forward: true }, Action::Last]
         );
         assert_eq!(pressed(&[Key::Num4]), vec![Action::View(NamedView::Top)]);
+        assert_eq!(pressed(&[Key::F]), vec![Action::ToggleFollow]);
+        assert_eq!(pressed(&[Key::Escape]), vec![Action::ClearMeasure]);
+        assert_eq!(pressed(&[Key::O]), vec![Action::ToggleOrthographic]);
         assert!(pressed(&[Key::Q]).is_empty());
     }
 
@@ -246,5 +262,14 @@ mod tests {
         let before = s.camera;
         apply(&mut s, Action::View(NamedView::Top));
         assert_ne!(s.camera, before);
+        apply(&mut s, Action::ToggleOrthographic);
+        assert!(s.camera.orthographic);
+        apply(&mut s, Action::ToggleFollow);
+        assert!(s.follow_debris);
+        apply(&mut s, Action::ToggleFollow);
+        assert!(!s.follow_debris);
+        s.measure.click(0);
+        apply(&mut s, Action::ClearMeasure);
+        assert!(s.measure.blocks().is_empty());
     }
 }

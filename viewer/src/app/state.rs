@@ -3,14 +3,19 @@
 
 use std::collections::{BTreeSet, HashSet};
 
-use crossbeam_channel::Sender;
+use crossbeam_channel::{Receiver, Sender};
+use engine::pipeline::Progress;
 use engine::record::LiveCommand;
 
 use crate::camera::{Camera, NamedView};
 use crate::colour::ColourMode;
+use crate::filter::{BlockFilter, visible_blocks};
 use crate::scene;
 use crate::store::{FrameStore, Snapshot};
 use crate::time_control::TimeControl;
+
+use super::measure::{Distance, Measure};
+use super::progress::RunProgress;
 
 pub struct ViewerState {
     pub store: FrameStore,
@@ -35,6 +40,15 @@ pub struct ViewerState {
     pub viewport_pixels: (f32, f32),
     /// The keyboard-and-mouse help overlay is open.
     pub show_help: bool,
+    /// Member kinds, storeys and section plane hidden from drawing and picking.
+    pub filter: BlockFilter,
+    /// The camera target tracks the debris ([`crate::follow`]).
+    pub follow_debris: bool,
+    /// Two blocks shift+clicked for the distance measure.
+    pub measure: Measure,
+    /// Progress reports of a live run, and what they add up to.
+    progress_reports: Option<Receiver<Progress>>,
+    pub progress: RunProgress,
     camera_fitted: bool,
 }
 
@@ -58,8 +72,19 @@ impl ViewerState {
             viewport_aspect: 16.0 / 9.0,
             viewport_pixels: (1280.0, 720.0),
             show_help: false,
+            filter: BlockFilter::default(),
+            follow_debris: false,
+            measure: Measure::default(),
+            progress_reports: None,
+            progress: RunProgress::default(),
             camera_fitted: false,
         }
+    }
+
+    /// Reads the engine's progress reports (a live run) for the progress bar.
+    pub fn with_progress(mut self, reports: Receiver<Progress>) -> Self {
+        self.progress_reports = Some(reports);
+        self
     }
 
     pub fn is_live(&self) -> bool {
@@ -71,6 +96,11 @@ impl ViewerState {
     pub fn update(&mut self, wall_dt: f64, aspect: f32) {
         if let Err(e) = self.store.refresh() {
             self.message = Some(e.to_string());
+        }
+        if let Some(rx) = &self.progress_reports {
+            for p in rx.try_iter() {
+                self.progress.push(p);
+            }
         }
         let range = self.store.time_range();
         let t = self.time.update(wall_dt, range, self.store.is_growing());
@@ -86,6 +116,37 @@ impl ViewerState {
             self.set_view(NamedView::Iso, aspect);
             self.camera_fitted = true;
         }
+        if self.follow_debris {
+            self.follow(wall_dt);
+        }
+    }
+
+    /// Where the visible debris is now, `None` while nothing has come free or moves.
+    pub fn debris_centre(&self) -> Option<glam::Vec3> {
+        let s = self.snapshot.as_ref()?;
+        let model = &self.store.header().model;
+        crate::follow::debris_centre(model, s, visible_blocks(model, s, &self.filter))
+    }
+
+    /// Moves the camera target `wall_dt` seconds further toward the debris.
+    fn follow(&mut self, wall_dt: f64) {
+        if let Some(goal) = self.debris_centre() {
+            self.camera.target = crate::follow::approach(self.camera.target, goal, wall_dt);
+        }
+    }
+
+    /// Turns following the debris on or off.
+    pub fn toggle_follow(&mut self) {
+        self.follow_debris = !self.follow_debris;
+        if self.follow_debris && self.debris_centre().is_none() {
+            self.message =
+                Some("nothing has come free or moves yet: the view waits for debris".into());
+        }
+    }
+
+    /// The distance between the two measured blocks at the time shown.
+    pub fn distance(&self) -> Option<Distance> {
+        self.measure.distance(self.snapshot.as_ref()?)
     }
 
     /// A named view framing the model as it is now.
@@ -98,24 +159,57 @@ impl ViewerState {
         }
     }
 
+    /// Bounds of the model as built and as it is now (debris included): the range
+    /// of the section plane's slider and the extent of its outline.
+    pub fn model_bounds(&self) -> crate::camera::Bounds {
+        let model = &self.store.header().model;
+        let built = scene::bounds(model, &model.initial_positions);
+        match &self.snapshot {
+            Some(s) if !model.initial_positions.is_empty() => {
+                scene::union(built, scene::bounds(model, &s.positions))
+            }
+            Some(s) => scene::bounds(model, &s.positions),
+            None => built,
+        }
+    }
+
     pub fn instances(&self) -> Vec<crate::render::BlockInstance> {
         let Some(s) = &self.snapshot else {
             return Vec::new();
         };
         let selected: HashSet<usize> = self.selected.iter().copied().chain(self.picked).collect();
-        scene::block_instances(&self.store.header().model, s, self.colour, &selected)
+        scene::block_instances(
+            &self.store.header().model,
+            s,
+            self.colour,
+            &selected,
+            &self.filter,
+        )
     }
 
     /// Picks the block under pixel (x, y) of a `width`×`height` viewport.
     pub fn pick(&mut self, x: f32, y: f32, width: f32, height: f32) -> Option<usize> {
+        self.picked = self.block_at(x, y, width, height);
+        self.picked
+    }
+
+    /// A shift+click at pixel (x, y): the block there becomes an end of the
+    /// distance measure (and the picked block).
+    pub fn pick_for_measure(&mut self, x: f32, y: f32, width: f32, height: f32) -> Option<usize> {
+        let block = self.pick(x, y, width, height)?;
+        self.measure.click(block);
+        Some(block)
+    }
+
+    /// The block drawn under pixel (x, y): hidden blocks are seen through.
+    fn block_at(&self, x: f32, y: f32, width: f32, height: f32) -> Option<usize> {
         let s = self.snapshot.as_ref()?;
         let (origin, dir) = self.camera.ray(x, y, width, height);
-        self.picked = crate::picking::pick(
+        crate::picking::pick(
             origin,
             dir,
-            scene::pick_boxes(&self.store.header().model, s),
-        );
-        self.picked
+            scene::pick_boxes(&self.store.header().model, s, &self.filter),
+        )
     }
 
     /// Writes the view as it is now, annotated like `rubble render` writes it, to
@@ -132,6 +226,7 @@ impl ViewerState {
             colour: self.colour,
             edges: self.edges,
             annotate: true,
+            filter: self.filter.clone(),
             ..Default::default()
         };
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -247,6 +342,79 @@ mod tests {
         drop(rx);
         s.stop_simulation();
         assert!(s.message.is_some());
+    }
+
+    #[test]
+    fn hidden_blocks_are_neither_drawn_nor_picked() {
+        let mut s = state(None);
+        s.update(0.0, 1.5);
+        let (x, y) = s
+            .camera
+            .project(glam::Vec3::new(3.0, 0.0, 0.5), 300.0, 200.0)
+            .unwrap();
+        assert_eq!(s.instances().len(), 2);
+        s.filter.section = Some("x=1".parse().unwrap());
+        assert_eq!(s.instances().len(), 1);
+        assert_eq!(s.pick(x, y, 300.0, 200.0), None);
+        s.filter.section = Some("-x=1".parse().unwrap());
+        assert_eq!(s.pick(x, y, 300.0, 200.0), Some(1));
+        s.filter.section = None;
+        s.filter
+            .set_kind_shown(engine::record::MemberKind::Column, false);
+        assert!(s.instances().is_empty());
+        assert_eq!(s.pick(x, y, 300.0, 200.0), None);
+    }
+
+    #[test]
+    fn shift_clicks_measure_between_picked_blocks() {
+        let mut s = state(None);
+        s.update(0.0, 1.5);
+        let at = |s: &ViewerState, x: f32| {
+            s.camera
+                .project(glam::Vec3::new(x, 0.0, 0.5), 300.0, 200.0)
+                .unwrap()
+        };
+        let (a, b) = (at(&s, 0.0), at(&s, 3.0));
+        assert_eq!(s.pick_for_measure(a.0, a.1, 300.0, 200.0), Some(0));
+        assert!(s.distance().is_none());
+        // A click on nothing leaves the measure as it was.
+        assert_eq!(s.pick_for_measure(1.0, 1.0, 300.0, 200.0), None);
+        s.pick_for_measure(b.0, b.1, 300.0, 200.0);
+        let d = s.distance().unwrap();
+        assert_eq!((d.from, d.to), (0, 1));
+        assert!((d.length() - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn following_the_debris_glides_the_target_onto_the_falling_block() {
+        let mut fall = frame(1.0, vec![[0.0, 0.0, 0.5], [3.0, 0.0, 4.0]]);
+        fall.velocities[1] = [0.0, 0.0, -3.0];
+        let frames = vec![frame(0.0, vec![[0.0, 0.0, 0.5], [3.0, 0.0, 0.5]]), fall];
+        let store = FrameStore::new(Box::new(MemorySource::new(header(2), frames)));
+        let mut s = ViewerState::new(store, None, false);
+        s.update(0.0, 1.5);
+        s.toggle_follow();
+        assert!(s.follow_debris);
+        // Nothing moves at t = 0: the target stays where the view put it.
+        assert!(s.message.is_some());
+        let start = s.camera.target;
+        s.update(0.1, 1.5);
+        assert_eq!(s.camera.target, start);
+        s.time.scrub(1.0, s.store.time_range());
+        let goal = glam::Vec3::new(3.0, 0.0, 4.0);
+        let mut last = start.distance(goal);
+        let distance = s.camera.distance;
+        for _ in 0..60 {
+            s.update(0.05, 1.5);
+            let now = s.camera.target.distance(goal);
+            assert!(now < last, "the target does not approach");
+            last = now;
+        }
+        assert!(last < 0.01, "{last} m off after 3 s");
+        // Only the target moves: the distance (the zoom) is the user's.
+        assert_eq!(s.camera.distance, distance);
+        s.toggle_follow();
+        assert!(!s.follow_debris);
     }
 
     #[test]

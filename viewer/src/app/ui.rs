@@ -53,8 +53,21 @@ fn inspector(ui: &mut Ui, state: &mut ViewerState) {
             }
         }
     });
-    ui.checkbox(&mut state.camera.orthographic, "orthographic")
-        .on_hover_text("parallel projection: no perspective, for front, side and top views");
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut state.camera.orthographic, "orthographic")
+            .on_hover_text(
+                "parallel projection: no perspective, for front, side and top views (O)",
+            );
+        if ui
+            .selectable_label(state.follow_debris, "follow debris")
+            .on_hover_text(
+                "the camera target tracks the free and moving blocks (F); a pan stops it",
+            )
+            .clicked()
+        {
+            state.toggle_follow();
+        }
+    });
     ui.horizontal(|ui| {
         ui.checkbox(&mut state.edges, "block edges");
         if ui
@@ -110,7 +123,11 @@ fn inspector(ui: &mut Ui, state: &mut ViewerState) {
         ui.label(format!("run {}", summary.status.label()));
     }
     ui.separator();
+    super::show_panel::show_section(ui, state);
+    ui.separator();
     picked(ui, state);
+    ui.separator();
+    super::show_panel::measure_section(ui, state);
     if state.is_live() {
         ui.separator();
         live_controls(ui, state);
@@ -165,6 +182,7 @@ fn picked(ui: &mut Ui, state: &mut ViewerState) {
 
 fn live_controls(ui: &mut Ui, state: &mut ViewerState) {
     ui.strong("live run");
+    run_progress(ui, state);
     ui.horizontal(|ui| {
         if state.simulation_paused {
             if ui.button("resume simulation").clicked() {
@@ -287,8 +305,27 @@ fn timeline(ui: &mut Ui, state: &mut ViewerState) {
     super::plots::timeline_plots(ui, state);
 }
 
-/// Mouse in the 3-D viewport: left drag orbits, right (or shift + left) drag pans,
-/// the wheel zooms, a click picks.
+/// The live run's progress bar: simulated time against end time, steps per second.
+fn run_progress(ui: &mut Ui, state: &ViewerState) {
+    let decimals = crate::annotate::time_decimals(state.store.header().output_interval);
+    let (Some(fraction), Some(mut label)) = (
+        state.progress.fraction(),
+        state.progress.label(decimals.max(2)),
+    ) else {
+        ui.small("waiting for the first progress report");
+        return;
+    };
+    if let Some(summary) = state.store.summary() {
+        label = format!("{label} · {}", summary.status.label());
+    } else if state.simulation_paused {
+        label.push_str(" · paused");
+    }
+    ui.add(egui::ProgressBar::new(fraction as f32).text(label));
+}
+
+/// Mouse in the 3-D viewport: left drag orbits, right (or shift + left) drag pans
+/// (and stops following the debris), the wheel zooms, a click picks, a
+/// shift+click picks an end of the distance measure.
 fn viewport_input(ui: &mut Ui, state: &mut ViewerState, rect: Rect) {
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
     let shift = ui.input(|i| i.modifiers.shift);
@@ -298,6 +335,7 @@ fn viewport_input(ui: &mut Ui, state: &mut ViewerState, rect: Rect) {
         || (shift && response.dragged_by(egui::PointerButton::Primary))
     {
         state.camera.pan(delta.x, delta.y, rect.height());
+        state.follow_debris = false;
     } else if response.dragged_by(egui::PointerButton::Primary) {
         state.camera.orbit(delta.x, delta.y);
     }
@@ -311,6 +349,11 @@ fn viewport_input(ui: &mut Ui, state: &mut ViewerState, rect: Rect) {
         && let Some(p) = response.interact_pointer_pos()
     {
         let local = p - rect.min;
-        state.pick(local.x, local.y, rect.width(), rect.height());
+        if shift {
+            state.pick_for_measure(local.x, local.y, rect.width(), rect.height());
+        } else {
+            state.pick(local.x, local.y, rect.width(), rect.height());
+        }
     }
+    super::overlay::paint(ui, state, rect);
 }
