@@ -13,6 +13,7 @@ pub mod loads;
 pub mod metrics;
 pub mod model;
 pub mod pipeline;
+pub mod pushover;
 pub mod record;
 pub mod scene;
 pub mod study;

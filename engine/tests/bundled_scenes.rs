@@ -29,6 +29,11 @@ fn every_bundled_scene_builds_the_stages_it_calls_for() {
         );
         assert_eq!(has("events"), !scene.events.is_empty(), "{who}: {names:?}");
         assert_eq!(has("gravity"), scene.effects.gravity, "{who}: {names:?}");
+        assert_eq!(
+            has("pushover"),
+            scene.pushover.is_some(),
+            "{who}: {names:?}"
+        );
         for _ in 0..20 {
             sim.step().unwrap_or_else(|e| panic!("{who}: {}", e.0));
         }

@@ -52,6 +52,18 @@ pub fn build(g: &GroundMotionSpec) -> Result<Built, SceneError> {
             dt: r.dt,
             record_pga_g: peak_g,
         });
+        let (correction, window_at) = &g.correction;
+        let r = if correction.record_from > 0.0 {
+            super::correction::window(&r, correction.record_from).ok_or_else(|| {
+                window_at.error(format!(
+                    "the record {} ends before {} s: fewer than two samples would be played",
+                    path.display(),
+                    correction.record_from
+                ))
+            })?
+        } else {
+            r
+        };
         let r = match g.duration {
             Some(d) => {
                 let cut = r.truncated(d);
@@ -86,9 +98,14 @@ pub fn build(g: &GroundMotionSpec) -> Result<Built, SceneError> {
         target_pga_g: g.target_pga.map(|a| a / STANDARD_GRAVITY),
         scale: if g.levels.is_empty() { g.scale } else { 1.0 },
         time_scale: g.time_scale,
-        ..Default::default()
+        baseline: g.correction.0.baseline,
     };
     let motion = GroundMotion::new(&records, options).map_err(|e| g.origin.error(e.to_string()))?;
+    // The applied motion is kept at the finest step of its records.
+    let sample_dt = records
+        .iter()
+        .map(|(_, r)| r.dt * g.time_scale)
+        .fold(f64::INFINITY, f64::min);
     let peak = motion.peak_acceleration() / STANDARD_GRAVITY;
     let strongest = peak.max();
     if strongest > MAX_PLAUSIBLE_PGA_G && !allow {
@@ -111,6 +128,9 @@ pub fn build(g: &GroundMotionSpec) -> Result<Built, SceneError> {
         pga_g: [peak.x, peak.y, peak.z],
         time_scale: g.time_scale,
         start: g.start,
+        baseline: g.correction.0.baseline.name().to_string(),
+        record_from: g.correction.0.record_from,
+        samples: Some(super::correction::sample(&motion, sample_dt)),
     };
     Ok(Built {
         motion,

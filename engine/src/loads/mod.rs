@@ -7,6 +7,9 @@ pub mod applied;
 mod applied_tests;
 mod at2;
 mod columns;
+pub mod correction;
+#[cfg(test)]
+mod correction_tests;
 pub mod ground_motion;
 pub mod record;
 mod record_error;

@@ -72,6 +72,8 @@ pub struct Simulation {
     debris: Option<crate::metrics::DebrisReport>,
     /// Commands of a live viewer, polled between steps.
     commands: Option<crossbeam_channel::Receiver<LiveCommand>>,
+    /// The capacity curve a pushover fills.
+    capacity: Option<std::sync::Arc<std::sync::Mutex<crate::pushover::CapacityCurve>>>,
 }
 
 /// What the loop does after reading the live commands.
@@ -83,7 +85,9 @@ enum Flow {
 
 impl Simulation {
     /// Builds the simulation of `scene` on its generated `model`.
-    pub fn new(scene: &Scene, model: Model) -> Result<Simulation, SceneError> {
+    pub fn new(scene: &Scene, mut model: Model) -> Result<Simulation, SceneError> {
+        stages::initial::add_point_masses(&mut model, &scene.point_masses)?;
+        let initial = stages::initial::InitialConditions::new(&model, &scene.initial_conditions)?;
         let mut header = RecordingHeader {
             scene_name: scene.name.clone(),
             scene_text: scene.text.clone(),
@@ -116,7 +120,11 @@ impl Simulation {
             world.gravity = Vector3::new(0.0, 0.0, -crate::scene::G);
         }
 
-        let mut list: Vec<Box<dyn Stage>> = vec![Box::new(stages::integrate::Drift)];
+        let mut list: Vec<Box<dyn Stage>> = Vec::new();
+        if !scene.initial_conditions.is_empty() {
+            list.push(Box::new(initial));
+        }
+        list.push(Box::new(stages::integrate::Drift));
         let shaking = match &scene.ground_motion {
             Some(g) => Some(ground_motion(g)?),
             None => None,
@@ -149,6 +157,19 @@ impl Simulation {
         if fx.mass_damping > 0.0 || scene.settling.is_some_and(|s| s.damping > 0.0) {
             list.push(Box::new(stages::damping::MassDamping::new(fx.mass_damping)));
         }
+        let capacity = match &scene.pushover {
+            Some(p) => {
+                let (stage, curve) = stages::pushover::Pushover::new(
+                    &world.blocks,
+                    p,
+                    scene.frame.storeys.len(),
+                    scene.end_time,
+                )?;
+                list.push(Box::new(stage));
+                Some(curve)
+            }
+            None => None,
+        };
         list.push(Box::new(stages::integrate::Kick));
         // After the second half-kick: impacts on the velocities the next drift
         // will use. (The work of moving foundations is booked by the bond stage.)
@@ -194,6 +215,7 @@ impl Simulation {
             collapse: None,
             debris: None,
             commands: None,
+            capacity,
         };
         sim.nominal_dt = sim.choose_step()?;
         sim.world.dt = sim.nominal_dt;
@@ -276,6 +298,15 @@ impl Simulation {
             .unwrap_or(self.stages.len());
         let at = if after_kick { self.stages.len() } else { kick };
         self.stages.insert(at, Timed::new(stage));
+    }
+
+    /// The capacity curve of a pushover so far.
+    pub fn capacity(&self) -> Option<crate::pushover::CapacityCurve> {
+        let c = self.capacity.as_ref()?;
+        Some(
+            c.lock()
+                .map_or_else(|e| e.into_inner().clone(), |c| c.clone()),
+        )
     }
 
     /// Collapse duration and mode, once a run has ended.
@@ -491,6 +522,7 @@ impl Simulation {
             metrics.extend(d.metrics(self.building_height()));
         }
         self.collapse = Some(collapse);
+        metrics.extend(self.capacity().map(|c| c.metrics()).unwrap_or_default());
         let summary = RunSummary {
             status,
             steps: self.world.step,

@@ -39,6 +39,26 @@ pub struct AppliedGroundMotion {
     pub time_scale: f64,
     /// Scene time at which the record starts \[s\].
     pub start: f64,
+    /// Baseline correction applied: "end-at-rest" or "none".
+    pub baseline: String,
+    /// Start of the part of the record played \[s of the record\].
+    pub record_from: f64,
+    /// The motion as applied (scaled, windowed, corrected), sampled.
+    pub samples: Option<AppliedSamples>,
+}
+
+/// The ground's motion as applied, sampled at a constant step from the start
+/// of the record (scene time `start + k dt`); datasets of `/ground_motion`.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct AppliedSamples {
+    /// Step between samples \[s\].
+    pub dt: f64,
+    /// Acceleration per sample, x y z [m/s²].
+    pub acceleration: Vec<[f64; 3]>,
+    /// Velocity per sample \[m/s\].
+    pub velocity: Vec<[f64; 3]>,
+    /// Displacement per sample \[m\].
+    pub displacement: Vec<[f64; 3]>,
 }
 
 fn text(s: &str) -> VarLenUnicode {
@@ -90,7 +110,50 @@ pub fn write(file: &hdf5::File, applied: Option<&AppliedGroundMotion>) -> hdf5::
     g.new_attr::<f64>()
         .create("start_time")?
         .write_scalar(&a.start)?;
+    g.new_attr::<VarLenUnicode>()
+        .create("baseline")?
+        .write_scalar(&text(&a.baseline))?;
+    g.new_attr::<f64>()
+        .create("record_from")?
+        .write_scalar(&a.record_from)?;
+    if let Some(m) = &a.samples {
+        write_samples(&g, m)?;
+    }
     Ok(())
+}
+
+/// The sampled motion: `dt` attribute and `acceleration`, `velocity`,
+/// `displacement` datasets of shape (samples, 3).
+fn write_samples(g: &hdf5::Group, m: &AppliedSamples) -> hdf5::Result<()> {
+    g.new_attr::<f64>()
+        .create("sample_dt")?
+        .write_scalar(&m.dt)?;
+    for (name, v) in [
+        ("acceleration", &m.acceleration),
+        ("velocity", &m.velocity),
+        ("displacement", &m.displacement),
+    ] {
+        let flat: Vec<f64> = v.iter().flatten().copied().collect();
+        let arr = ndarray::Array2::from_shape_vec((v.len(), 3), flat)
+            .map_err(|e| hdf5::Error::from(e.to_string()))?;
+        g.new_dataset_builder().with_data(&arr).create(name)?;
+    }
+    Ok(())
+}
+
+/// The sampled motion back; `None` for a recording without it.
+fn read_samples(g: &hdf5::Group) -> Option<AppliedSamples> {
+    let dt = g.attr("sample_dt").ok()?.read_scalar::<f64>().ok()?;
+    let rows = |name: &str| -> Option<Vec<[f64; 3]>> {
+        let a = g.dataset(name).ok()?.read_2d::<f64>().ok()?;
+        (a.ncols() == 3).then(|| a.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect())
+    };
+    Some(AppliedSamples {
+        dt,
+        acceleration: rows("acceleration")?,
+        velocity: rows("velocity")?,
+        displacement: rows("displacement")?,
+    })
 }
 
 /// Reads the group back; `None` when the recording has none (no ground motion,
@@ -140,5 +203,13 @@ pub fn read(file: &hdf5::File) -> Option<AppliedGroundMotion> {
         pga_g: [pga[0], pga[1], pga[2]],
         time_scale: scalar("time_scale")?,
         start: scalar("start_time")?,
+        // Recordings made before the corrections were stored lack these.
+        baseline: g
+            .attr("baseline")
+            .ok()
+            .and_then(|a| a.read_scalar::<VarLenUnicode>().ok())
+            .map_or_else(|| "end-at-rest".to_string(), |s| s.as_str().to_owned()),
+        record_from: scalar("record_from").unwrap_or(0.0),
+        samples: read_samples(&g),
     })
 }

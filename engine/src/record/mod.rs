@@ -18,7 +18,7 @@ mod tests;
 
 pub use control::LiveCommand;
 pub use frame::*;
-pub use ground_motion::{AppliedComponent, AppliedGroundMotion};
+pub use ground_motion::{AppliedComponent, AppliedGroundMotion, AppliedSamples};
 pub use reader::{Recording, RecordingError};
 pub use response::{ResponseHistory, ResponseSample};
 pub use sink::{ChannelSink, FrameSink, LiveMessage, SinkError};

@@ -27,6 +27,11 @@ pub struct RawScene {
     pub ground_motion: Option<RawGroundMotion>,
     #[serde(default)]
     pub contact: RawContact,
+    #[serde(default)]
+    pub initial_conditions: Vec<super::initial::RawInitial>,
+    #[serde(default)]
+    pub point_masses: Vec<super::initial::RawPointMass>,
+    pub pushover: Option<super::pushover::RawPushover>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -295,6 +300,10 @@ pub struct RawGroundMotion {
     /// Opt-in for a peak ground acceleration above the plausible limit.
     #[serde(default)]
     pub allow_implausible_pga: bool,
+    /// Baseline correction: "end-at-rest" (default) or "none".
+    pub baseline: Option<String>,
+    /// Start of the part of the record played [s of the record].
+    pub record_from_s: Option<f64>,
 }
 
 fn one() -> f64 {

@@ -6,9 +6,11 @@
 
 mod error;
 mod file;
+pub mod initial;
 mod kind;
 mod locate;
 mod material;
+pub mod pushover;
 mod ranges;
 mod section;
 mod time_checks;

@@ -33,6 +33,9 @@ pub struct Scene {
     pub contact: ContactSpec,
     /// Limits on the run's steps and frames, and where the time keys are.
     pub limits: super::time_checks::RunLimits,
+    pub initial_conditions: Vec<super::initial::InitialCondition>,
+    pub point_masses: Vec<super::initial::PointMass>,
+    pub pushover: Option<super::pushover::PushoverSpec>,
 }
 
 /// Where a value came from in the scene file, so that checks made later (against
@@ -204,6 +207,8 @@ pub struct GroundMotionSpec {
     pub origin: Origin,
     /// How the record files are read, and where each key sits.
     pub input: GroundMotionInput,
+    /// Baseline correction and window of the records, and where the window is set.
+    pub correction: (crate::loads::correction::Correction, Origin),
 }
 
 impl GroundMotionSpec {
@@ -288,6 +293,12 @@ type R<T> = Result<T, SceneError>;
 
 /// Block sizes the frame's dimensions imply (zero or negative ones refused).
 mod geometry;
+/// Baseline correction and window of the ground-motion records.
+mod ground_motion_correction;
+/// Initial conditions and point masses.
+mod initial;
+/// The displacement-controlled pushover.
+mod pushover;
 
 impl Checker<'_> {
     fn origin(&self, p: &[Seg]) -> Origin {
@@ -543,6 +554,15 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
         Some(g) => Some(ground_motion(&c, g)?),
     };
     let contact = contact(&c, &raw.contact)?;
+    let pushover = match &raw.pushover {
+        None => None,
+        Some(p) => Some(pushover::check(
+            &c,
+            p,
+            frame.storeys.len(),
+            ground_motion.is_some(),
+        )?),
+    };
 
     Ok(Scene {
         name: raw.scene.name.clone(),
@@ -561,6 +581,9 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
         ground_motion,
         contact,
         limits,
+        initial_conditions: initial::initial_conditions(&c, &raw.initial_conditions)?,
+        point_masses: initial::point_masses(&c, &raw.point_masses)?,
+        pushover,
     })
 }
 
@@ -1161,7 +1184,9 @@ fn ground_motion(c: &Checker, g: &RawGroundMotion) -> R<GroundMotionSpec> {
         }
     }
     let input = ground_motion_input::check(c, g, &dir, &components)?;
+    let correction = ground_motion_correction::check(c, g)?;
     Ok(GroundMotionSpec {
+        correction,
         components,
         scale,
         target_pga,

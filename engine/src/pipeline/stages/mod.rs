@@ -6,5 +6,7 @@ pub mod damping;
 pub mod events;
 pub mod gravity;
 pub mod ground_motion;
+pub mod initial;
 pub mod integrate;
 pub mod loads;
+pub mod pushover;

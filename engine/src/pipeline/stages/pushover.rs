@@ -1,0 +1,242 @@
+//! Displacement-controlled pushover (`scene::pushover`). After settling, the
+//! control point is driven from its settled place to the target at a constant
+//! rate, reaching it at the end time: a stiff, critically damped servo spring
+//! between the control point and its target sets the size of the lateral
+//! load, and the pattern spreads it over the floors (within a floor, in
+//! proportion to the blocks' masses). Because the load is whatever holds the
+//! control point on its path, the push follows the curve past its peak, down
+//! the softening branch, where a load-controlled push would run away.
+//!
+//! The servo's period is 50 steps, on the mass of the control blocks (the
+//! lightest mass it could act on alone, so the explicit scheme stays stable);
+//! its stiffness is then orders of magnitude above a frame's lateral
+//! stiffness, so the control point lags its target by a negligible amount.
+//!
+//! Each step the stage books the load's work (input work, for the energy
+//! balance) and, sampled 2 000 times over the push, the capacity curve: the
+//! base shear (the load, which the foundations carry in static equilibrium),
+//! the foundations' horizontal reaction (the bonds' forces on them this step:
+//! the stage runs after the bonds), the control displacement, the kinetic
+//! energy and the work so far.
+
+use std::f64::consts::PI;
+use std::sync::{Arc, Mutex};
+
+use crate::model::BlockSet;
+use crate::pipeline::stage::{Stage, StageError};
+use crate::pipeline::world::{Phase, World};
+use crate::pushover::{CapacityCurve, CapacityPoint};
+use crate::record::MemberKind;
+use crate::scene::SceneError;
+use crate::scene::pushover::{Control, Pattern, PushoverSpec};
+
+/// Samples of the capacity curve over the push.
+const SAMPLES: f64 = 2000.0;
+/// Servo period in steps.
+const SERVO_STEPS: f64 = 50.0;
+
+pub struct Pushover {
+    axis: usize,
+    /// Control blocks and their weights (summing to 1).
+    control: Vec<(usize, f64)>,
+    /// Loaded blocks and their shares of the load (summing to 1).
+    loads: Vec<(usize, f64)>,
+    /// Target displacement \[m\] and the time it is reached \[s\].
+    target: f64,
+    end_time: f64,
+    /// Mass the servo is tuned on \[kg\].
+    servo_mass: f64,
+    /// Control point and loaded point at t = 0, load and its point last step.
+    start: Option<f64>,
+    last: Option<(f64, f64)>,
+    work: f64,
+    next_sample: f64,
+    curve: Arc<Mutex<CapacityCurve>>,
+}
+
+/// The blocks of floor `s`: its beams, joints and slabs, or where the storey
+/// has none, the top block of each of its columns.
+fn floor(b: &BlockSet, s: u32) -> Vec<usize> {
+    let of_storey = |i: usize| b.info[i].storey == s && !b.kinematic[i];
+    let floor: Vec<usize> = (0..b.len())
+        .filter(|&i| of_storey(i) && b.info[i].kind != MemberKind::Column)
+        .collect();
+    if !floor.is_empty() {
+        return floor;
+    }
+    let mut tops: Vec<usize> = Vec::new();
+    for i in (0..b.len()).filter(|&i| of_storey(i) && b.info[i].kind == MemberKind::Column) {
+        // Blocks of a member are numbered from its bottom to its top.
+        match tops
+            .iter_mut()
+            .find(|t| b.info[**t].member == b.info[i].member)
+        {
+            Some(t) => *t = (*t).max(i),
+            None => tops.push(i),
+        }
+    }
+    tops
+}
+
+impl Pushover {
+    /// The stage for `spec` on the model's `blocks`, pushing to the target by
+    /// `end_time`; returns the stage and the curve it fills.
+    pub fn new(
+        b: &BlockSet,
+        spec: &PushoverSpec,
+        storeys: usize,
+        end_time: f64,
+    ) -> Result<(Self, Arc<Mutex<CapacityCurve>>), SceneError> {
+        let mass = |ids: &[usize]| ids.iter().map(|&i| b.mass[i]).sum::<f64>();
+        let floors: Vec<Vec<usize>> = (1..=storeys as u32).map(|s| floor(b, s)).collect();
+        let weigh = |ids: &[usize]| -> Vec<(usize, f64)> {
+            let m = mass(ids);
+            ids.iter().map(|&i| (i, b.mass[i] / m)).collect()
+        };
+        let control = match spec.control {
+            Control::Roof => weigh(floors.last().map_or(&[][..], |f| &f[..])),
+            Control::Block(id) => {
+                let i = id as usize;
+                if i >= b.len() || b.kinematic[i] {
+                    return Err(spec.origin.error(format!(
+                        "control_block {id} is not a block that moves (the model has {} blocks, \
+                         foundations do not move)",
+                        b.len()
+                    )));
+                }
+                vec![(i, 1.0)]
+            }
+        };
+        if control.is_empty() {
+            return Err(spec.origin.error("the top storey has no blocks to control"));
+        }
+        let height = control
+            .iter()
+            .map(|&(i, w)| w * b.position[i].z)
+            .sum::<f64>();
+        if !(height > 0.0) {
+            return Err(spec
+                .origin
+                .error("the control point is not above the foundations"));
+        }
+        let floor_weight = |s: usize, f: &[usize]| -> f64 {
+            let m = mass(f);
+            let z = f.iter().map(|&i| b.mass[i] * b.position[i].z).sum::<f64>() / m;
+            match &spec.pattern {
+                Pattern::Uniform => m,
+                Pattern::Triangular => m * z,
+                Pattern::PerStorey(w) => w[s],
+            }
+        };
+        let weights: Vec<f64> = floors
+            .iter()
+            .enumerate()
+            .map(|(s, f)| {
+                if f.is_empty() {
+                    0.0
+                } else {
+                    floor_weight(s, f)
+                }
+            })
+            .collect();
+        let total: f64 = weights.iter().sum();
+        let mut loads = Vec::new();
+        for (f, w) in floors.iter().zip(&weights) {
+            loads.extend(weigh(f).into_iter().map(|(i, s)| (i, s * w / total)));
+        }
+        let curve = Arc::new(Mutex::new(CapacityCurve {
+            points: Vec::new(),
+            height,
+        }));
+        let stage = Pushover {
+            axis: spec.axis,
+            servo_mass: control.iter().map(|&(i, _)| b.mass[i]).sum(),
+            control,
+            loads,
+            target: spec.target_drift * height,
+            end_time,
+            start: None,
+            last: None,
+            work: 0.0,
+            next_sample: 0.0,
+            curve: curve.clone(),
+        };
+        Ok((stage, curve))
+    }
+
+    fn weighted(&self, w: &World, set: &[(usize, f64)], velocity: bool) -> f64 {
+        let b = &w.blocks;
+        set.iter()
+            .map(|&(i, s)| {
+                let v = if velocity {
+                    b.velocity[i]
+                } else {
+                    b.position[i]
+                };
+                s * v[self.axis]
+            })
+            .sum()
+    }
+}
+
+impl Stage for Pushover {
+    fn name(&self) -> &'static str {
+        "pushover"
+    }
+
+    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
+        if w.phase == Phase::Settling {
+            return Ok(());
+        }
+        let x = self.weighted(w, &self.control, false);
+        let start = *self.start.get_or_insert(x);
+        let u = x - start;
+        let goal = (w.time / self.end_time).clamp(0.0, 1.0) * self.target;
+        let omega = 2.0 * PI / (SERVO_STEPS * w.dt);
+        let (k, c) = (
+            self.servo_mass * omega * omega,
+            2.0 * self.servo_mass * omega,
+        );
+        let v = self.weighted(w, &self.control, true);
+        // Damping on the control point's own velocity: the load starts from
+        // zero (damping against the push rate would kick the frame at the
+        // start); in steady motion the point lags its target by `c rate / k`,
+        // a fraction of a millimetre.
+        let load = k * (goal - u) - c * v;
+        let axis = self.axis;
+        for &(i, s) in &self.loads {
+            w.blocks.force[i][axis] += s * load;
+        }
+        // Work of the load: trapezoidal over the step, on the loaded point.
+        let at = self.weighted(w, &self.loads, false);
+        if let Some((last_load, last_at)) = self.last {
+            let work = 0.5 * (load + last_load) * (at - last_at);
+            self.work += work;
+            w.energies.input_work += work;
+        }
+        self.last = Some((load, at));
+        if w.time + 1e-12 >= self.next_sample {
+            self.next_sample += self.end_time / SAMPLES;
+            let b = &w.blocks;
+            let reaction: f64 = (0..b.len())
+                .filter(|&i| b.kinematic[i])
+                .map(|i| b.force[i][axis])
+                .sum();
+            let kinetic = w.kinetic_energy();
+            let mut curve = self
+                .curve
+                .lock()
+                .map_err(|_| StageError("capacity curve lock".into()))?;
+            let height = curve.height;
+            curve.points.push(CapacityPoint {
+                displacement: u,
+                drift: u / height,
+                base_shear: load,
+                reaction,
+                kinetic,
+                work: self.work,
+            });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,252 @@
+//! The capacity curve of a pushover and the points read off it.
+//!
+//! The yield point is that of the bilinear idealisation of Park (1988,
+//! "Evaluation of ductility of structures and structural assemblages from
+//! laboratory testing", Bull. NZ Soc. Earthq. Eng. 22(3)): the secant through
+//! the curve at 75 % of the peak base shear, extended to the peak, gives the
+//! yield displacement. The ultimate point is the first after the peak where
+//! the base shear has fallen to 80 % of the peak (the same paper's 20 % drop);
+//! a curve that never falls that far has none.
+
+/// One sample of the curve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CapacityPoint {
+    /// Control-point displacement from its settled place, along the push \[m\].
+    pub displacement: f64,
+    /// Displacement over the control point's height (roof drift ratio).
+    pub drift: f64,
+    /// Base shear: the lateral load applied, summed over the pattern, which
+    /// the foundations carry in static equilibrium \[N\].
+    pub base_shear: f64,
+    /// The foundations' horizontal reaction along the push at that step \[N\]:
+    /// the base shear plus the inertia of the frame's vibration (spikes where
+    /// springs crack and release their force at once).
+    pub reaction: f64,
+    /// Kinetic energy of the frame \[J\].
+    pub kinetic: f64,
+    /// Work of the lateral load so far \[J\].
+    pub work: f64,
+}
+
+/// The curve, in push order.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CapacityCurve {
+    pub points: Vec<CapacityPoint>,
+    /// Height of the control point above the foundations \[m\].
+    pub height: f64,
+}
+
+/// Points read off a curve; displacements \[m\], shears \[N\].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KeyPoints {
+    /// Yield of the idealised bilinear curve (Park's 75 % secant).
+    pub yield_displacement: f64,
+    pub yield_shear: f64,
+    /// Highest base shear and where it was reached.
+    pub peak_displacement: f64,
+    pub peak_shear: f64,
+    /// First point past the peak at 80 % of it, if the curve got there.
+    pub ultimate_displacement: Option<f64>,
+    /// Initial stiffness of the idealisation, `0.75 V_peak / u(0.75 V_peak)` \[N/m\].
+    pub stiffness: f64,
+    /// Largest kinetic energy over the work put in by then, past the first 10 %
+    /// of the push: how quasi-static the push was. (Early on, the kinetic
+    /// energy of moving at the push rate is not small next to the little work
+    /// done yet, however slow the push.)
+    pub kinetic_ratio: f64,
+}
+
+impl CapacityCurve {
+    /// Yield, peak and ultimate points; `None` for a curve without a positive peak.
+    pub fn key_points(&self) -> Option<KeyPoints> {
+        let pts = &self.points;
+        let (ip, peak) = pts
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.base_shear.total_cmp(&b.1.base_shear))?;
+        if !(peak.base_shear > 0.0) {
+            return None;
+        }
+        // The first crossing of 75 % of the peak, interpolated.
+        let level = 0.75 * peak.base_shear;
+        let k = pts[..=ip].iter().position(|p| p.base_shear >= level)?;
+        let u75 = if k == 0 {
+            pts[0].displacement
+        } else {
+            let (a, b) = (pts[k - 1], pts[k]);
+            a.displacement
+                + (b.displacement - a.displacement) * (level - a.base_shear)
+                    / (b.base_shear - a.base_shear)
+        };
+        if !(u75 > 0.0) {
+            return None;
+        }
+        let stiffness = level / u75;
+        let ultimate = pts[ip..]
+            .iter()
+            .find(|p| p.base_shear <= 0.8 * peak.base_shear)
+            .map(|p| p.displacement);
+        let end = pts.last().map_or(0.0, |p| p.displacement.abs());
+        let kinetic_ratio = pts
+            .iter()
+            .filter(|p| p.displacement.abs() > 0.1 * end && p.work > 0.0)
+            .map(|p| p.kinetic / p.work)
+            .fold(0.0, f64::max);
+        Some(KeyPoints {
+            yield_displacement: peak.base_shear / stiffness,
+            yield_shear: peak.base_shear,
+            peak_displacement: peak.displacement,
+            peak_shear: peak.base_shear,
+            ultimate_displacement: ultimate,
+            stiffness,
+            kinetic_ratio,
+        })
+    }
+
+    /// The curve as CSV: drift, displacement \[m\], base shear and the
+    /// foundations' reaction \[kN\], kinetic energy and work \[kJ\].
+    pub fn csv(&self) -> String {
+        let mut s = String::from(
+            "roof_drift,displacement_m,base_shear_kn,reaction_kn,kinetic_kj,work_kj\n",
+        );
+        for p in &self.points {
+            s.push_str(&format!(
+                "{:.6},{:.6},{:.4},{:.4},{:.6},{:.6}\n",
+                p.drift,
+                p.displacement,
+                p.base_shear / 1e3,
+                p.reaction / 1e3,
+                p.kinetic / 1e3,
+                p.work / 1e3
+            ));
+        }
+        s
+    }
+
+    /// A table of `rows` points spread evenly over the push, then the key points.
+    pub fn table(&self, rows: usize) -> String {
+        let mut s = String::from("  drift %   displacement mm   base shear kN   reaction kN\n");
+        let n = self.points.len();
+        if n > 0 {
+            let rows = rows.clamp(2, n.max(2));
+            for r in 0..rows {
+                let p = &self.points[(r * (n - 1)) / (rows - 1).max(1)];
+                s.push_str(&format!(
+                    "  {:>7.3}   {:>15.2}   {:>13.1}   {:>10.1}\n",
+                    p.drift * 100.0,
+                    p.displacement * 1e3,
+                    p.base_shear / 1e3,
+                    p.reaction / 1e3
+                ));
+            }
+        }
+        match self.key_points() {
+            None => s.push_str("  no positive base shear: no yield or peak\n"),
+            Some(k) => {
+                let d = |u: f64| 100.0 * u / self.height;
+                s.push_str(&format!(
+                    "  yield (Park, 75 % secant): drift {:.3} %, base shear {:.1} kN\n",
+                    d(k.yield_displacement),
+                    k.yield_shear / 1e3
+                ));
+                s.push_str(&format!(
+                    "  peak: drift {:.3} %, base shear {:.1} kN\n",
+                    d(k.peak_displacement),
+                    k.peak_shear / 1e3
+                ));
+                match k.ultimate_displacement {
+                    Some(u) => s.push_str(&format!(
+                        "  ultimate (20 % drop): drift {:.3} %, ductility {:.2}\n",
+                        d(u),
+                        u / k.yield_displacement
+                    )),
+                    None => {
+                        s.push_str("  ultimate: the base shear never fell 20 % below the peak\n")
+                    }
+                }
+                s.push_str(&format!(
+                    "  quasi-static: kinetic energy at most {:.3} % of the work put in\n",
+                    100.0 * k.kinetic_ratio
+                ));
+            }
+        }
+        s
+    }
+
+    /// Named figures for the run summary (SI units, drifts as ratios).
+    pub fn metrics(&self) -> Vec<(String, f64)> {
+        let Some(k) = self.key_points() else {
+            return Vec::new();
+        };
+        let h = self.height;
+        let mut m = vec![
+            ("pushover_yield_drift".to_string(), k.yield_displacement / h),
+            ("pushover_yield_base_shear_n".to_string(), k.yield_shear),
+            ("pushover_peak_drift".to_string(), k.peak_displacement / h),
+            ("pushover_peak_base_shear_n".to_string(), k.peak_shear),
+            ("pushover_stiffness_n_m".to_string(), k.stiffness),
+            ("pushover_kinetic_over_work".to_string(), k.kinetic_ratio),
+        ];
+        if let Some(u) = k.ultimate_displacement {
+            m.push(("pushover_ultimate_drift".to_string(), u / h));
+        }
+        m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An elastic–perfectly-plastic curve: stiffness 1000 N/m, yield at 0.1 m,
+    /// then a fall after 0.3 m.
+    fn curve() -> CapacityCurve {
+        let points = (0..=500)
+            .map(|k| {
+                let u = k as f64 * 0.001;
+                let v = if u <= 0.1 {
+                    1000.0 * u
+                } else if u <= 0.3 {
+                    100.0
+                } else {
+                    100.0 - 500.0 * (u - 0.3)
+                };
+                CapacityPoint {
+                    displacement: u,
+                    drift: u / 2.0,
+                    base_shear: v,
+                    reaction: v,
+                    kinetic: 0.0,
+                    work: 1.0,
+                }
+            })
+            .collect();
+        CapacityCurve {
+            points,
+            height: 2.0,
+        }
+    }
+
+    #[test]
+    fn key_points_of_an_elastic_plastic_curve() {
+        let k = curve().key_points().unwrap();
+        assert!((k.stiffness - 1000.0).abs() < 1e-6, "{k:?}");
+        assert!((k.yield_displacement - 0.1).abs() < 1e-9, "{k:?}");
+        assert!((k.peak_shear - 100.0).abs() < 1e-12);
+        // 80 % of the peak: 100 − 500 (u − 0.3) = 80 at u = 0.34.
+        assert!(
+            (k.ultimate_displacement.unwrap() - 0.34).abs() < 1.5e-3,
+            "{k:?}"
+        );
+        let t = curve().table(5);
+        assert!(t.contains("ductility 3.4"), "{t}");
+        let csv = curve().csv();
+        assert_eq!(csv.lines().count(), 502);
+        assert!(
+            csv.lines()
+                .nth(101)
+                .unwrap()
+                .starts_with("0.050000,0.100000,0.1000")
+        );
+    }
+}
