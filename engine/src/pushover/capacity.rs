@@ -64,7 +64,7 @@ impl CapacityCurve {
             .iter()
             .enumerate()
             .max_by(|a, b| a.1.base_shear.total_cmp(&b.1.base_shear))?;
-        if !(peak.base_shear > 0.0) {
+        if !(peak.base_shear.is_finite() && peak.base_shear > 0.0) {
             return None;
         }
         // The first crossing of 75 % of the peak, interpolated.
@@ -78,7 +78,7 @@ impl CapacityCurve {
                 + (b.displacement - a.displacement) * (level - a.base_shear)
                     / (b.base_shear - a.base_shear)
         };
-        if !(u75 > 0.0) {
+        if !(u75.is_finite() && u75 > 0.0) {
             return None;
         }
         let stiffness = level / u75;

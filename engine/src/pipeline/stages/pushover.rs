@@ -114,7 +114,7 @@ impl Pushover {
             .iter()
             .map(|&(i, w)| w * b.position[i].z)
             .sum::<f64>();
-        if !(height > 0.0) {
+        if !(height.is_finite() && height > 0.0) {
             return Err(spec
                 .origin
                 .error("the control point is not above the foundations"));
