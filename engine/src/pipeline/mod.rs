@@ -74,6 +74,8 @@ pub struct Simulation {
     debris: Option<crate::metrics::DebrisReport>,
     /// Commands of a live viewer, polled between steps.
     commands: Option<crossbeam_channel::Receiver<LiveCommand>>,
+    /// The capacity curve a pushover fills.
+    capacity: Option<crate::pushover::SharedCurve>,
 }
 
 /// What the loop does after reading the live commands.
@@ -86,7 +88,8 @@ enum Flow {
 impl Simulation {
     /// Builds the simulation of `scene` on its generated `model`: the world,
     /// the stages the registry builds for the scene, the step and its checks.
-    pub fn new(scene: &Scene, model: Model) -> Result<Simulation, SceneError> {
+    pub fn new(scene: &Scene, mut model: Model) -> Result<Simulation, SceneError> {
+        stages::initial::add_point_masses(&mut model, &scene.point_masses)?;
         let mut header = RecordingHeader {
             scene_name: scene.name.clone(),
             scene_text: scene.text.clone(),
@@ -96,11 +99,14 @@ impl Simulation {
         };
         let mut world = World::new(model);
         world.gravity = scene.gravity();
-        let stages = registry::build(&mut registry::Setup {
+        let mut setup = registry::Setup {
             scene,
             world: &world,
             header: &mut header,
-        })?;
+            capacity: None,
+        };
+        let stages = registry::build(&mut setup)?;
+        let capacity = setup.capacity.take();
         let fx = &scene.effects;
         let estimate = stable_estimate(scene, &world)?;
         let footprint = crate::metrics::Footprint::of(&world);
@@ -126,6 +132,7 @@ impl Simulation {
             collapse: None,
             debris: None,
             commands: None,
+            capacity,
         };
         sim.nominal_dt = sim.choose_step()?;
         sim.world.dt = sim.nominal_dt;
@@ -215,6 +222,15 @@ impl Simulation {
     /// Whether the step holds a stage of `effect`.
     pub fn has_effect(&self, effect: registry::EffectId) -> bool {
         self.stages.iter().any(|t| t.effect == effect)
+    }
+
+    /// The capacity curve of a pushover so far.
+    pub fn capacity(&self) -> Option<crate::pushover::CapacityCurve> {
+        let c = self.capacity.as_ref()?;
+        Some(
+            c.lock()
+                .map_or_else(|e| e.into_inner().clone(), |c| c.clone()),
+        )
     }
 
     /// Collapse duration and mode, once a run has ended.
@@ -494,6 +510,7 @@ impl Simulation {
             metrics.extend(d.metrics(self.building_height()));
         }
         self.collapse = Some(collapse);
+        metrics.extend(self.capacity().map(|c| c.metrics()).unwrap_or_default());
         metrics
     }
 

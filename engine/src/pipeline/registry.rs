@@ -20,6 +20,8 @@ use crate::scene::{Scene, SceneError};
 /// second half kick, and impacts on the velocities the next drift uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Slot {
+    /// Before the step's first half kick: conditions given once at t = 0.
+    Start,
     /// First half kick with the last step's forces, then the drift of
     /// positions and orientations to the new time.
     Drift,
@@ -50,6 +52,8 @@ pub enum EffectId {
     Bonds,
     Damping,
     Contacts,
+    InitialConditions,
+    Pushover,
     /// A stage added from outside the registry ([`super::Simulation::insert_stage`]).
     Added,
 }
@@ -93,6 +97,8 @@ pub struct Setup<'a> {
     pub scene: &'a Scene,
     pub world: &'a World,
     pub header: &'a mut RecordingHeader,
+    /// The capacity curve a pushover fills, shared with the simulation.
+    pub capacity: Option<crate::pushover::SharedCurve>,
 }
 
 /// Builds an effect's stages for a scene; none when the scene does not call
@@ -111,6 +117,7 @@ pub struct Effect {
 
 /// Every effect, in the order stages of the same slot run.
 pub const EFFECTS: &[&Effect] = &[
+    &stages::initial::EFFECT,
     &stages::integrate::EFFECT,
     &stages::ground_motion::EFFECT,
     &stages::events::EFFECT,
@@ -118,6 +125,7 @@ pub const EFFECTS: &[&Effect] = &[
     &stages::loads::EFFECT,
     &stages::bonds::EFFECT,
     &stages::damping::EFFECT,
+    &stages::pushover::EFFECT,
     &stages::contacts::EFFECT,
 ];
 

@@ -20,6 +20,12 @@ mod contact;
 mod frame;
 /// Block sizes the frame's dimensions imply (zero or negative ones refused).
 mod geometry;
+/// Baseline correction and window of the ground-motion records.
+mod ground_motion_correction;
+/// Initial conditions and point masses.
+mod initial;
+/// The displacement-controlled pushover.
+mod pushover;
 mod ground_motion;
 mod materials;
 mod selection;
@@ -71,6 +77,15 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
         Some(g) => Some(ground_motion(c, g)?),
     };
     let contact = contact(c, &raw.contact)?;
+    let pushover = match &raw.pushover {
+        None => None,
+        Some(p) => Some(pushover::check(
+            c,
+            p,
+            frame.storeys.len(),
+            ground_motion.is_some(),
+        )?),
+    };
     Ok(Scene {
         name: raw.scene.name.clone(),
         file: file.to_string(),
@@ -88,6 +103,9 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
         ground_motion,
         contact,
         limits,
+        initial_conditions: initial::initial_conditions(c, &raw.initial_conditions)?,
+        point_masses: initial::point_masses(c, &raw.point_masses)?,
+        pushover,
     })
 }
 

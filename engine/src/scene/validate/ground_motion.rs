@@ -59,7 +59,9 @@ pub(super) fn ground_motion(c: &Checker, g: &RawGroundMotion) -> R<GroundMotionS
         }
     }
     let input = ground_motion_input::check(c, g, &dir, &components)?;
+    let correction = ground_motion_correction::check(c, g)?;
     Ok(GroundMotionSpec {
+        correction,
         components,
         scale,
         target_pga,

@@ -30,6 +30,9 @@ pub struct Scene {
     pub contact: ContactSpec,
     /// Limits on the run's steps and frames, and where the time keys are.
     pub limits: super::super::time_checks::RunLimits,
+    pub initial_conditions: Vec<super::super::initial::InitialCondition>,
+    pub point_masses: Vec<super::super::initial::PointMass>,
+    pub pushover: Option<super::super::pushover::PushoverSpec>,
 }
 
 /// Where a value came from in the scene file, so that checks made later (against
@@ -216,6 +219,8 @@ pub struct GroundMotionSpec {
     pub origin: Origin,
     /// How the record files are read, and where each key sits.
     pub input: super::GroundMotionInput,
+    /// Baseline correction and window of the records, and where the window is set.
+    pub correction: (crate::loads::correction::Correction, Origin),
 }
 
 impl GroundMotionSpec {
