@@ -1,4 +1,4 @@
-//! Li's concrete spring (paper Fig. 5, eqs 2–8; DESIGN §3.3).
+//! Li's concrete spring (paper Fig. 5, eqs 2–8).
 //!
 //! Compression envelope: Popovics' curve from the origin with initial slope
 //! `K_co` to the peak `(d_cy, p_cy)` (it is Hognestad's parabola when
@@ -110,41 +110,59 @@ impl ConcreteLaw {
     /// Force for normal deformation `d` (positive = tension), updating the history
     /// and the state. Returns the force (positive = tension) and the elastic energy
     /// stored now.
+    ///
+    /// Nearly every step of a spring is steady: on the cached unloading line in
+    /// compression, linear in tension below cracking, or nothing through an open
+    /// crack. That path is one multiply with the stiffness picked by selects (no
+    /// data-dependent branch); the two transitions, loading on the envelope and
+    /// cracking, are rare, well-predicted branches.
     #[inline]
     pub fn force(&self, d: f64, h: &mut ConcreteHistory, state: &mut SpringState) -> (f64, f64) {
         let c = -d;
-        let c0 = h.closing;
-        if c > c0 {
-            if c >= h.d_cmax {
-                // Loading on the envelope: move the unloading line with it.
-                if c > self.d_cu {
-                    *state = SpringState::Crushed;
-                    return (0.0, 0.0);
-                }
-                let p = self.envelope(c);
-                let k = self.unloading_stiffness(c);
-                *h = ConcreteHistory {
-                    d_cmax: c,
-                    p_cmax: p,
-                    k_unload: k,
-                    closing: c - p / k,
-                };
-                return (-p, 0.5 * p * (c - h.closing));
-            }
-            let p = h.k_unload * (c - c0);
-            return (-p, 0.5 * p * (c - c0));
+        // Compression beyond the closing point (negative: the spring is open).
+        let u = c - h.closing;
+        let cracked = *state == SpringState::Cracked;
+        if u > 0.0 && c >= h.d_cmax {
+            return self.load_on_envelope(c, h, state);
         }
-        // Tension side of the closing point.
-        if *state == SpringState::Cracked {
-            return (0.0, 0.0);
-        }
-        let t = c0 - c;
-        if t > self.d_ct {
+        if u <= 0.0 && !cracked && -u > self.d_ct {
             *state = SpringState::Cracked;
             return (0.0, 0.0);
         }
-        let p = self.k0 * t;
-        (p, 0.5 * p * t)
+        let k = if u > 0.0 {
+            h.k_unload
+        } else if cracked {
+            0.0
+        } else {
+            self.k0
+        };
+        let p = k * u;
+        // `0.0 - p`, not `-p`: zero force stays +0.
+        (0.0 - p, 0.5 * p * u)
+    }
+
+    /// Loading past `d_cmax`: on the envelope, moving the unloading line with
+    /// it, or crushed beyond `d_cu`.
+    #[cold]
+    fn load_on_envelope(
+        &self,
+        c: f64,
+        h: &mut ConcreteHistory,
+        state: &mut SpringState,
+    ) -> (f64, f64) {
+        if c > self.d_cu {
+            *state = SpringState::Crushed;
+            return (0.0, 0.0);
+        }
+        let p = self.envelope(c);
+        let k = self.unloading_stiffness(c);
+        *h = ConcreteHistory {
+            d_cmax: c,
+            p_cmax: p,
+            k_unload: k,
+            closing: c - p / k,
+        };
+        (-p, 0.5 * p * (c - h.closing))
     }
 }
 

@@ -1,20 +1,44 @@
-//! Bond forces: every active interface evaluates its springs in parallel
-//! (DESIGN §3.3). Geometry is exact for large rotations: the deformation of a
+//! Bond forces: every active interface evaluates its springs in parallel.
+//! Geometry is exact for large rotations: the deformation of a
 //! spring at `(y, z)` on the interface plane is `δ = d0 + y D1 + z D2`, with `d0`
 //! the gap between the two anchor points and `D1, D2` the difference of the
 //! rotated in-plane axes of the two blocks, so each spring costs a few scalar
-//! multiply-adds and its law. Allocation-free: outputs go to arrays sized once.
+//! multiply-adds and its law (`kernel`, over the layout of `table`).
+//! Allocation-free: outputs go to arrays sized once.
+//!
+//! A step is four named passes: `evaluate_springs` (parallel over
+//! interfaces), `gather_onto_blocks` (parallel over blocks, with the
+//! trapezoidal work of the bonds), `book_energies` and
+//! `report_changes` (serial, visiting only interfaces whose springs changed).
+
+mod kernel;
+mod table;
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
+pub use table::SpringTable;
+
 use crate::bond::SpringLaw;
+use crate::model::{BlockSet, InterfaceSet};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::World;
 use crate::record::{Event, EventCause, SpringState};
+use kernel::{Slots, Sums, Terms};
 
 /// Interfaces per rayon task.
 const CHUNK: usize = 64;
+
+/// Bytes the bond stage moves between memory and the cores per spring slot
+/// and step, counted from the layouts: positions and law index read, history
+/// and state read (written back only on the rare steps that change them), the
+/// force written (and read first: a store to an uncached line fetches it).
+pub fn bytes_per_slot() -> usize {
+    SpringTable::BYTES_PER_SLOT
+        + std::mem::size_of::<crate::bond::SpringHistory>()
+        + std::mem::size_of::<SpringState>()
+        + 2 * std::mem::size_of::<[f64; 3]>()
+}
 
 /// Result of one interface for the gather pass.
 #[derive(Clone, Copy, Debug, Default)]
@@ -35,6 +59,8 @@ pub struct Bonds {
     linear: bool,
     /// Stiffness-proportional dashpot coefficient `β` [s].
     beta: f64,
+    /// Spring positions and laws in the kernel's layout, made on the first step.
+    table: SpringTable,
     out: Vec<Out>,
     /// Per block: bond force/torque of the previous step and the pose then,
     /// for the trapezoidal work of the bonds.
@@ -50,6 +76,7 @@ impl Bonds {
         Bonds {
             linear,
             beta,
+            table: SpringTable::default(),
             out: vec![Out::default(); interfaces],
             prev_force: vec![Vector3::zeros(); blocks],
             prev_torque: vec![Vector3::zeros(); blocks],
@@ -58,40 +85,17 @@ impl Bonds {
             started: false,
         }
     }
-}
 
-/// Interface frame and the terms of `δ = d0 + y D1 + z D2` (and of its rate),
-/// each projected on the frame `(n, t1, t2)`.
-struct Geometry {
-    frame: Matrix3<f64>,
-    d0: Vector3<f64>,
-    d1: Vector3<f64>,
-    d2: Vector3<f64>,
-    w0: Vector3<f64>,
-    w1: Vector3<f64>,
-    w2: Vector3<f64>,
-    /// Lever arms from each block centre to the interface centre, and the
-    /// rotated in-plane axes, for the torques.
-    arm_a: Vector3<f64>,
-    arm_b: Vector3<f64>,
-    ea: [Vector3<f64>; 2],
-    eb: [Vector3<f64>; 2],
-}
-
-impl Stage for Bonds {
-    fn name(&self) -> &'static str {
-        "bonds"
-    }
-
-    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
-        let b = &w.blocks;
-        let ifs = &w.interfaces;
+    /// Evaluates every active interface's springs into `out` (parallel over
+    /// interfaces; springs write their forces, states and histories in place).
+    fn evaluate_springs(&mut self, w: &mut World) {
+        let (b, ifs) = (&w.blocks, &w.interfaces);
         let sp = &mut w.springs;
+        if !self.table.fits(sp.slots()) {
+            self.table = SpringTable::of(sp, &ifs.l_r);
+        }
         let stride = sp.stride;
-        let linear = self.linear;
-        let beta = self.beta;
-        let laws = &sp.law;
-        let locals = &sp.local;
+        let (linear, beta, table) = (self.linear, self.beta, &self.table);
         self.out
             .par_iter_mut()
             .zip(sp.history.par_chunks_mut(stride))
@@ -99,89 +103,33 @@ impl Stage for Bonds {
             .zip(sp.force.par_chunks_mut(stride))
             .enumerate()
             .with_min_len(CHUNK)
-            .for_each(|(i, (((out, hist), state), force))| {
+            .for_each(|(i, (((out, history), state), force))| {
                 *out = Out::default();
                 if !ifs.active[i] {
                     return;
                 }
-                let (ia, ib) = (ifs.block_a[i] as usize, ifs.block_b[i] as usize);
-                let (ra, rb) = (&b.rotation[ia], &b.rotation[ib]);
-                let (xa, xb) = (b.position[ia], b.position[ib]);
-                let axa = ra * ifs.axes_a[i];
-                let axb = rb * ifs.axes_b[i];
-                let n = (axa.column(0) + axb.column(0)).normalize();
-                let t_sum = axa.column(1) + axb.column(1);
-                let t1 = (t_sum - n * n.dot(&t_sum)).normalize();
-                let t2 = n.cross(&t1);
-                let frame_t = Matrix3::from_rows(&[n.transpose(), t1.transpose(), t2.transpose()]);
-                let arm_a = ra * ifs.anchor_a[i];
-                let arm_b = rb * ifs.anchor_b[i];
-                let ea = [axa.column(1).into_owned(), axa.column(2).into_owned()];
-                let eb = [axb.column(1).into_owned(), axb.column(2).into_owned()];
-                let (oa, ob) = (b.angular_velocity[ia], b.angular_velocity[ib]);
-                let g = Geometry {
-                    frame: frame_t,
-                    d0: frame_t * ((xb + arm_b) - (xa + arm_a)),
-                    d1: frame_t * (eb[0] - ea[0]),
-                    d2: frame_t * (eb[1] - ea[1]),
-                    w0: frame_t
-                        * (b.velocity[ib] + ob.cross(&arm_b) - b.velocity[ia] - oa.cross(&arm_a)),
-                    w1: frame_t * (ob.cross(&eb[0]) - oa.cross(&ea[0])),
-                    w2: frame_t * (ob.cross(&eb[1]) - oa.cross(&ea[1])),
-                    arm_a,
-                    arm_b,
-                    ea,
-                    eb,
+                let g = Geometry::of(b, ifs, i);
+                let slots = Slots {
+                    base: i * stride,
+                    count: ifs.spring_count[i] as usize,
+                    history,
+                    state,
+                    force,
                 };
-                let count = ifs.spring_count[i] as usize;
-                let base = i * stride;
-                let (mut s0, mut s1, mut s2) =
-                    (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
-                let mut strain = 0.0;
-                let mut dash = 0.0;
-                let mut changed = false;
-                for k in 0..count {
-                    let st = &mut state[k];
-                    if st.is_removed() {
-                        continue;
-                    }
-                    let [y, z] = locals[base + k];
-                    let d = g.d0 + g.d1 * y + g.d2 * z;
-                    let law = &laws[base + k];
-                    let before = *st;
-                    let (f, e) = law.update([d.x, d.y, d.z], &mut hist[k], st, linear);
-                    let mut f = Vector3::new(f[0], f[1], f[2]);
-                    if beta > 0.0 && !st.is_removed() {
-                        let rate = g.w0 + g.w1 * y + g.w2 * z;
-                        let (kn, ks) = law.initial_stiffness();
-                        let fd = Vector3::new(kn * rate.x, ks * rate.y, ks * rate.z) * beta;
-                        dash += fd.dot(&rate);
-                        f += fd;
-                    }
-                    changed |= *st != before;
-                    force[k] = [f.x, f.y, f.z];
-                    strain += e;
-                    s0 += f;
-                    s1 += f * y;
-                    s2 += f * z;
-                }
-                // Back to world axes: rows of `frame` are (n, t1, t2).
-                let to_world = g.frame.transpose();
-                let (s0, s1, s2) = (to_world * s0, to_world * s1, to_world * s2);
-                out.force_a = s0;
-                out.torque_a = g.arm_a.cross(&s0) + g.ea[0].cross(&s1) + g.ea[1].cross(&s2);
-                out.torque_b = -(g.arm_b.cross(&s0) + g.eb[0].cross(&s1) + g.eb[1].cross(&s2));
-                out.strain = strain;
-                out.dashpot = dash;
-                out.changed = changed;
+                let sums = kernel::evaluate(&g.terms, table, slots, linear, beta);
+                *out = g.resultant(&sums);
             });
+    }
 
-        // Gather onto blocks; book the work of the bonds and of the foundations.
+    /// Adds each block's bond force and torque, and returns the work of the
+    /// bonds on the blocks since the last step (trapezoidal rule) and the part
+    /// of it done on foundations, the ground's input.
+    fn gather_onto_blocks(&mut self, w: &mut World) -> (f64, f64) {
         let out = &self.out;
         let adj = &w.adjacency;
         let b = &mut w.blocks;
         let started = self.started;
-        let (absorbed, input) = b
+        let sums = b
             .force
             .par_iter_mut()
             .zip(b.torque.par_iter_mut())
@@ -227,6 +175,12 @@ impl Stage for Bonds {
             })
             .reduce(|| (0.0, 0.0), |a, c| (a.0 + c.0, a.1 + c.1));
         self.started = true;
+        sums
+    }
+
+    /// Books the strain energy held now, the dashpots' loss and the work of
+    /// the bonds and of the foundations.
+    fn book_energies(&self, w: &mut World, absorbed: f64, input: f64) {
         let (strain, dashpot) = self
             .out
             .iter()
@@ -236,6 +190,86 @@ impl Stage for Bonds {
         w.energies.bond_work += absorbed - dissipated;
         w.energies.damping += dissipated;
         w.energies.input_work += input;
+    }
+}
+
+/// Interface frame and the terms of `δ = d0 + y D1 + z D2` (and of its rate),
+/// each projected on the frame `(n, t1, t2)`.
+struct Geometry {
+    frame: Matrix3<f64>,
+    terms: Terms,
+    /// Lever arms from each block centre to the interface centre, and the
+    /// rotated in-plane axes, for the torques.
+    arm_a: Vector3<f64>,
+    arm_b: Vector3<f64>,
+    ea: [Vector3<f64>; 2],
+    eb: [Vector3<f64>; 2],
+}
+
+impl Geometry {
+    /// The geometry of interface `i` at the blocks' present poses.
+    #[inline]
+    fn of(b: &BlockSet, ifs: &InterfaceSet, i: usize) -> Self {
+        let (ia, ib) = (ifs.block_a[i] as usize, ifs.block_b[i] as usize);
+        let (ra, rb) = (&b.rotation[ia], &b.rotation[ib]);
+        let (xa, xb) = (b.position[ia], b.position[ib]);
+        let axa = ra * ifs.axes_a[i];
+        let axb = rb * ifs.axes_b[i];
+        let n = (axa.column(0) + axb.column(0)).normalize();
+        let t_sum = axa.column(1) + axb.column(1);
+        let t1 = (t_sum - n * n.dot(&t_sum)).normalize();
+        let t2 = n.cross(&t1);
+        let frame = Matrix3::from_rows(&[n.transpose(), t1.transpose(), t2.transpose()]);
+        let arm_a = ra * ifs.anchor_a[i];
+        let arm_b = rb * ifs.anchor_b[i];
+        let ea = [axa.column(1).into_owned(), axa.column(2).into_owned()];
+        let eb = [axb.column(1).into_owned(), axb.column(2).into_owned()];
+        let (oa, ob) = (b.angular_velocity[ia], b.angular_velocity[ib]);
+        let terms = Terms {
+            d0: frame * ((xb + arm_b) - (xa + arm_a)),
+            d1: frame * (eb[0] - ea[0]),
+            d2: frame * (eb[1] - ea[1]),
+            w0: frame * (b.velocity[ib] + ob.cross(&arm_b) - b.velocity[ia] - oa.cross(&arm_a)),
+            w1: frame * (ob.cross(&eb[0]) - oa.cross(&ea[0])),
+            w2: frame * (ob.cross(&eb[1]) - oa.cross(&ea[1])),
+        };
+        Geometry {
+            frame,
+            terms,
+            arm_a,
+            arm_b,
+            ea,
+            eb,
+        }
+    }
+
+    /// The force on block A and the torques on both blocks, in world axes,
+    /// of springs that sum to `s`.
+    #[inline]
+    fn resultant(&self, s: &Sums) -> Out {
+        // Back to world axes: rows of `frame` are (n, t1, t2).
+        let to_world = self.frame.transpose();
+        let (s0, s1, s2) = (to_world * s.s0, to_world * s.s1, to_world * s.s2);
+        Out {
+            force_a: s0,
+            torque_a: self.arm_a.cross(&s0) + self.ea[0].cross(&s1) + self.ea[1].cross(&s2),
+            torque_b: -(self.arm_b.cross(&s0) + self.eb[0].cross(&s1) + self.eb[1].cross(&s2)),
+            strain: s.strain,
+            dashpot: s.dashpot,
+            changed: s.changed,
+        }
+    }
+}
+
+impl Stage for Bonds {
+    fn name(&self) -> &'static str {
+        "bonds"
+    }
+
+    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
+        self.evaluate_springs(w);
+        let (absorbed, input) = self.gather_onto_blocks(w);
+        self.book_energies(w, absorbed, input);
         report_changes(w, &self.out);
         Ok(())
     }
