@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use crate::model::Model;
 use crate::pipeline::Simulation;
+use crate::record::StageTiming;
 
 /// A regular RC office frame, `bays` x `bays` bays of 6 m, `storeys` storeys
 /// (4.2 m ground storey, 3.6 m above), beam-column-joint division, under
@@ -65,6 +66,8 @@ pub struct Throughput {
     pub wall: f64,
     /// Wall time in the bond stage alone \[s\].
     pub bond_wall: f64,
+    /// Wall time of every stage (and output) \[s\].
+    pub stages: Vec<StageTiming>,
 }
 
 impl Throughput {
@@ -82,6 +85,17 @@ impl Throughput {
     pub fn wall_per_simulated_second(&self) -> f64 {
         self.wall / (self.steps as f64 * self.time_step)
     }
+
+    /// Bytes the bond stage moves per spring slot and step, from the layout
+    /// (see [`crate::pipeline::stages::bonds::bytes_per_slot`]).
+    pub fn bond_bytes_per_spring(&self) -> usize {
+        crate::pipeline::stages::bonds::bytes_per_slot()
+    }
+
+    /// The bond stage's memory traffic at its measured rate \[bytes/s\].
+    pub fn bond_bandwidth(&self) -> f64 {
+        self.bond_updates_per_second() * self.bond_bytes_per_spring() as f64
+    }
 }
 
 /// Builds the benchmark frame and runs `steps` steps of it.
@@ -97,8 +111,8 @@ pub fn measure(storeys: usize, bays: usize, steps: u64) -> Throughput {
         sim.step().expect("benchmark stays finite");
     }
     let wall = t0.elapsed().as_secs_f64();
-    let bond_wall = sim
-        .timings()
+    let stages = sim.timings();
+    let bond_wall = stages
         .iter()
         .find(|t| t.name == "bonds")
         .map_or(wall, |t| t.seconds);
@@ -110,5 +124,6 @@ pub fn measure(storeys: usize, bays: usize, steps: u64) -> Throughput {
         time_step: sim.time_step(),
         wall,
         bond_wall,
+        stages,
     }
 }
