@@ -12,7 +12,7 @@ use crate::record::SpringState;
 
 /// Parameters of one concrete spring, already multiplied out by its area and
 /// representative length.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ConcreteLaw {
     /// Initial stiffness `K_co = E_c A_c / l_r` [N/m].
     pub k0: f64,
@@ -32,7 +32,7 @@ pub struct ConcreteLaw {
 /// unloading line through it (stiffness and zero-force point), which changes
 /// only while loading on the envelope, so the common unloaded/reloaded step
 /// costs no division and no power.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ConcreteHistory {
     /// Largest compression deformation reached, `d_cmax` (positive) \[m\].
     pub d_cmax: f64,

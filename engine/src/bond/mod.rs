@@ -15,7 +15,7 @@ pub use steel::{SteelHistory, SteelLaw};
 use crate::record::SpringState;
 
 /// The law of one spring slot.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum SpringLaw {
     Concrete {
         normal: ConcreteLaw,
@@ -30,7 +30,7 @@ pub enum SpringLaw {
 }
 
 /// History of one spring, for either law.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SpringHistory {
     pub concrete: ConcreteHistory,
     pub steel: SteelHistory,

@@ -3,7 +3,7 @@
 //! act as dowels capped at `f_y A / √3`. The cap is a return mapping on the slip.
 
 /// Parameters of the shear response of one spring.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ShearLaw {
     /// Elastic shear stiffness `κ G A / l_r` (concrete) or `G_s A_s / l_r` [N/m].
     pub k: f64,
@@ -14,7 +14,7 @@ pub struct ShearLaw {
 }
 
 /// Accumulated slip in the interface plane \[m\].
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ShearHistory {
     pub slip: [f64; 2],
 }

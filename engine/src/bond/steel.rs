@@ -3,7 +3,7 @@
 
 use crate::record::SpringState;
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SteelLaw {
     /// Elastic stiffness `E_s A_s / l_r` [N/m].
     pub k0: f64,
@@ -17,7 +17,7 @@ pub struct SteelLaw {
 }
 
 /// Plastic state of a bar.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SteelHistory {
     /// Plastic deformation \[m\].
     pub d_p: f64,

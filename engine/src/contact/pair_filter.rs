@@ -10,7 +10,7 @@
 //! lifts as soon as either of the two bonds to the common block separates.
 
 /// Bonded block pairs, and whether contact detection has anything to do yet.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct PairFilter {
     /// Sorted bonded neighbours of each block (a handful each).
     neighbours: Vec<Vec<u32>>,

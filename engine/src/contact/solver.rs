@@ -26,7 +26,7 @@ use crate::model::BlockSet;
 const GROUND: u32 = u32::MAX;
 
 /// What one contact step did; energies in J, for the energy balance (`Energies`).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ContactStats {
     /// Contact points in the solve.
     pub contacts: usize,
@@ -78,7 +78,7 @@ impl ContactStats {
 /// Last step's impulses of resting contacts, by pair key. A contact is recognised by
 /// its point in body 2's frame, not by parry's feature ids, which flicker between
 /// vertex and edge ids when faces are aligned.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 struct WarmCache {
     keys: Vec<u64>,
     local2: Vec<Vector3<f64>>,
@@ -157,6 +157,44 @@ pub struct ContactSolver {
     island_still: Vec<f64>,
     /// Ground velocity at the last step, to see the ground accelerate.
     ground_velocity: Option<Vector3<f64>>,
+}
+
+/// What the solver carries from one step to the next, for a checkpoint: the
+/// Verlet list with its reference poses, the warm-start impulses, the sleep
+/// state and the last ground velocity. Everything else is scratch that each
+/// step rebuilds (or, like `body_of_block`, leaves as a fresh solver has it).
+#[derive(serde::Serialize, serde::Deserialize)]
+pub struct SolverState {
+    candidates: VerletList,
+    cache: WarmCache,
+    asleep: Vec<bool>,
+    still: Vec<f64>,
+    sleep_load: Vec<(Vector3<f64>, Vector3<f64>)>,
+    ground_velocity: Option<Vector3<f64>>,
+}
+
+impl ContactSolver {
+    /// A copy of the state carried between steps.
+    pub fn state(&self) -> SolverState {
+        SolverState {
+            candidates: self.candidates.clone(),
+            cache: self.cache.clone(),
+            asleep: self.asleep.clone(),
+            still: self.still.clone(),
+            sleep_load: self.sleep_load.clone(),
+            ground_velocity: self.ground_velocity,
+        }
+    }
+
+    /// Continues from `state`, as if the steps that made it had run here.
+    pub fn restore(&mut self, state: SolverState) {
+        self.candidates = state.candidates;
+        self.cache = state.cache;
+        self.asleep = state.asleep;
+        self.still = state.still;
+        self.sleep_load = state.sleep_load;
+        self.ground_velocity = state.ground_velocity;
+    }
 }
 
 fn pair_key(p: (u32, u32)) -> u64 {

@@ -9,8 +9,10 @@ use nalgebra::{UnitQuaternion, Vector3};
 use super::broad_phase::{Aabb, BroadPhase};
 use crate::model::BlockSet;
 
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct VerletList {
+    /// Scratch of the rebuild (checkpoints leave it out).
+    #[serde(skip)]
     broad: BroadPhase,
     /// Pairs whose skin-grown boxes overlapped at the last rebuild, sorted.
     pairs: Vec<(u32, u32)>,
@@ -21,6 +23,7 @@ pub struct VerletList {
     /// is stale: the skin, or four times its travel at the rebuild if that is more,
     /// so a block faster than a skin per step is still covered.
     reach: Vec<f64>,
+    #[serde(skip)]
     grown: Vec<Aabb>,
     valid: bool,
     /// Rebuilds so far.

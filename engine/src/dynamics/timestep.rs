@@ -12,7 +12,7 @@ use nalgebra::{Matrix3, Matrix6, SymmetricEigen, Vector3};
 use crate::pipeline::world::World;
 
 /// Estimate of the stable step and the block that limits it.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StepEstimate {
     /// Critical step at safety factor 1 \[s\]; infinite with no springs.
     pub critical: f64,

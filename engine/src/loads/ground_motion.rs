@@ -194,6 +194,25 @@ pub struct GroundMotion {
 }
 
 impl GroundMotion {
+    /// Feeds `update` what the motion is made of (each component's step and
+    /// accelerations, and the scale), for the scene hash of checkpoints.
+    pub fn hash_into(&self, update: &mut dyn FnMut(&[u8])) {
+        for c in &self.components {
+            match c {
+                None => update(&[0]),
+                Some(c) => {
+                    update(&[1]);
+                    update(&c.dt.to_le_bytes());
+                    update(&(c.acc.len() as u64).to_le_bytes());
+                    for a in &c.acc {
+                        update(&a.to_le_bytes());
+                    }
+                }
+            }
+        }
+        update(&self.scale.to_le_bytes());
+    }
+
     /// Builds the motion from records mapped to axes (at most one per axis).
     pub fn new(
         records: &[(Axis, AccelerationRecord)],

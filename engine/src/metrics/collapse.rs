@@ -29,7 +29,7 @@ pub const ROOF_DROP_FRACTION: f64 = 0.2;
 pub const OVERTURNING_TILT_DEG: f64 = 30.0;
 
 /// What the run looked like at each output instant.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Tracker {
     levels: Option<Levels>,
     /// The response at the last instant observed.

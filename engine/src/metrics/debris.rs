@@ -9,7 +9,7 @@ use crate::pipeline::world::World;
 use crate::record::MemberKind;
 
 /// Plan rectangle of the building at rest \[m\].
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Footprint {
     pub min: [f64; 2],
     pub max: [f64; 2],

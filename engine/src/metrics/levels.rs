@@ -16,7 +16,7 @@ pub struct LevelBlock {
 }
 
 /// The levels of a frame: level 0 the foundations, then each floor bottom up.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Levels {
     /// Blocks that stand for each level: foundations, then the joints (or
     /// slab-column floor blocks) of each floor. A top storey without a floor

@@ -136,7 +136,7 @@ pub fn sample(w: &World, levels: &Levels) -> ResponseSample {
 
 /// Peaks of the response over the main phase (until a collapse begins) and
 /// its values at the end.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ResponsePeaks {
     /// Largest interstorey drift ratio per storey, |(x, y)| \[1\].
     pub drift: Vec<f64>,

@@ -5,7 +5,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use crate::record::MemberKind;
 
 /// Where a block sits in the frame: member, kind, storey, grid line.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BlockInfo {
     pub kind: MemberKind,
     pub member: u32,
@@ -14,7 +14,7 @@ pub struct BlockInfo {
 }
 
 /// All blocks. Index `i` of every array describes block `i`.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct BlockSet {
     /// Half-extents in the body frame \[m\].
     pub half_extents: Vec<Vector3<f64>>,

@@ -9,7 +9,7 @@ use crate::bond::{SpringHistory, SpringLaw};
 use crate::record::{SpringKind, SpringState};
 
 /// All interfaces. Index `i` of every array describes interface `i`.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct InterfaceSet {
     pub block_a: Vec<u32>,
     pub block_b: Vec<u32>,
@@ -45,7 +45,7 @@ impl InterfaceSet {
 }
 
 /// All spring slots (`interfaces.len() * stride`).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct SpringSet {
     pub stride: usize,
     /// Position in the interface plane along `(t1, t2)` \[m\].

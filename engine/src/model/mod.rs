@@ -17,7 +17,7 @@ use crate::scene::{MemberEnd, Scene, SceneError, Selection};
 
 /// Interfaces touching each block, compressed rows: block `b`'s entries are
 /// `entries[offsets[b]..offsets[b + 1]]`, each `(interface, block is side A)`.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Adjacency {
     pub offsets: Vec<u32>,
     pub entries: Vec<(u32, bool)>,

@@ -30,7 +30,7 @@ pub const BALANCE_LIMIT: f64 = 0.05;
 /// the balance is judged against.
 const QUIET_SPEED: f64 = 1e-3;
 
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Balance {
     /// Mechanical energy at the reference instant [J] (the start of the run,
     /// then t = 0 where the settling's books are closed).

@@ -14,7 +14,7 @@
 //! carries that step's true time.
 
 /// Output instants `start + k·interval`, each answered by the nearest step.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Schedule {
     start: f64,
     interval: f64,

@@ -1,6 +1,7 @@
 //! The simulation: the world, the ordered stages the scene calls for, the time
 //! loop with settling, output, energy bookkeeping and non-finite checks.
 
+pub mod checkpoint;
 pub mod stage;
 pub mod stages;
 pub mod world;
@@ -72,6 +73,17 @@ pub struct Simulation {
     debris: Option<crate::metrics::DebrisReport>,
     /// Commands of a live viewer, polled between steps.
     commands: Option<crossbeam_channel::Receiver<LiveCommand>>,
+    /// Checkpoints for the sinks: `None` for none, else every that many
+    /// frames (0: only when the run ends) and when the run ends.
+    checkpoints: Option<u64>,
+    /// Time at which the run stops as if interrupted (`--stop-at`).
+    stop_at: Option<f64>,
+    /// What the run is made of (`checkpoint::scene_sha256`).
+    scene_sha256: [u8; 32],
+    /// Where a restored checkpoint left the loop, for the next `run`.
+    resume: Option<checkpoint::RunState>,
+    /// Wall seconds of the run before the checkpoint it was resumed from.
+    wall_before: f64,
 }
 
 /// What the loop does after reading the live commands.
@@ -171,6 +183,8 @@ impl Simulation {
                 )));
         }
         let footprint = crate::metrics::Footprint::of(&world);
+        let scene_sha256 =
+            checkpoint::scene_sha256(&scene.text, shaking.as_ref().map(|b| &b.motion));
         let mut sim = Simulation {
             world,
             stages: list.into_iter().map(Timed::new).collect(),
@@ -194,6 +208,11 @@ impl Simulation {
             collapse: None,
             debris: None,
             commands: None,
+            checkpoints: None,
+            stop_at: None,
+            scene_sha256,
+            resume: None,
+            wall_before: 0.0,
         };
         sim.nominal_dt = sim.choose_step()?;
         sim.world.dt = sim.nominal_dt;
@@ -255,6 +274,73 @@ impl Simulation {
             action: Action::Remove,
         };
         stages::events::apply(&mut self.world, &event);
+    }
+
+    /// Hands the sinks a checkpoint every `every_frames` frames (none
+    /// periodic for 0) and one when the run ends, unless it ends in a
+    /// non-finite state or a failed write (see `checkpoint`).
+    pub fn enable_checkpoints(&mut self, every_frames: u64) {
+        self.checkpoints = Some(every_frames);
+    }
+
+    /// Stops the run at the step nearest `time` as an interrupt would: the
+    /// status is interrupted, and with checkpoints on the run can be resumed.
+    pub fn stop_at(&mut self, time: f64) {
+        self.stop_at = Some(time);
+    }
+
+    /// SHA-256 of the scene text and the ground motion the run applies.
+    pub fn scene_sha256(&self) -> [u8; 32] {
+        self.scene_sha256
+    }
+
+    /// Sends the checkpoint of the state now to the sinks.
+    fn send_checkpoint(
+        &self,
+        sinks: &mut [Box<dyn FrameSink>],
+        run: &checkpoint::RunState,
+        wall: Instant,
+        slot: usize,
+    ) -> Result<(), String> {
+        let c = self
+            .checkpoint(run, wall.elapsed().as_secs_f64(), slot)
+            .map_err(|e| e.to_string())?;
+        for s in sinks.iter_mut() {
+            s.checkpoint(&c).map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+
+    /// The periodic slot due after the `frames`-th frame, if one is.
+    fn periodic_slot(&self, frames: u64) -> Option<usize> {
+        match self.checkpoints {
+            Some(every) if every > 0 && frames.is_multiple_of(every) => {
+                Some(((frames / every) % 2) as usize)
+            }
+            _ => None,
+        }
+    }
+
+    /// The loop's state at the start of a fresh run: the clock at the start
+    /// of settling (a whole number of steps ending on t = 0, see `clock`).
+    fn begin_run(&mut self) -> checkpoint::RunState {
+        let start_time = self.settling.map_or(0.0, |s| {
+            -(clock::settling_steps(s.duration, self.nominal_dt) as f64) * self.nominal_dt
+        });
+        self.world.time = start_time;
+        self.world.dt = self.nominal_dt;
+        if let Some(s) = self.settling {
+            self.world.phase = Phase::Settling;
+            self.world.settling_damping = s.damping;
+        }
+        self.output.begin(&mut self.world, self.spring_failure);
+        checkpoint::RunState {
+            start_time,
+            min_dt: self.nominal_dt,
+            schedule: clock::Schedule::new(start_time, self.output_interval),
+            main_started: self.settling.is_none(),
+            frames: 0,
+        }
     }
 
     /// The recording header (static model, scene text).
@@ -389,25 +475,20 @@ impl Simulation {
         progress: &mut dyn FnMut(&Progress),
     ) -> RunSummary {
         let wall = Instant::now();
-        // Settling is a whole number of steps ending on t = 0 (see `clock`).
-        let start_time = self.settling.map_or(0.0, |s| {
-            -(clock::settling_steps(s.duration, self.nominal_dt) as f64) * self.nominal_dt
-        });
-        self.world.time = start_time;
-        self.world.dt = self.nominal_dt;
+        // A restored checkpoint goes on where it was taken, between two steps.
+        let mut run = match self.resume.take() {
+            Some(run) => run,
+            None => self.begin_run(),
+        };
+        let start_time = run.start_time;
         let mut status = RunStatus::Completed;
-        let mut min_dt = self.nominal_dt;
+        // Whether the loop stopped between two steps, where a checkpoint can
+        // be taken (not in the middle of an output instant).
+        let mut resumable = false;
         let mut last_progress = Instant::now();
-        let mut schedule = clock::Schedule::new(start_time, self.output_interval);
-        if let Some(s) = self.settling {
-            self.world.phase = Phase::Settling;
-            self.world.settling_damping = s.damping;
-        }
-        self.output.begin(&mut self.world, self.spring_failure);
-        let mut main_started = self.settling.is_none();
         loop {
             // Settling: ramp the static loads, then hand over at t = 0.
-            if let Some(s) = self.settling.filter(|_| !main_started) {
+            if let Some(s) = self.settling.filter(|_| !run.main_started) {
                 let since = self.world.time - start_time;
                 self.world.load_scale = if s.ramp > 0.0 {
                     (since / s.ramp).min(1.0)
@@ -417,18 +498,18 @@ impl Simulation {
                 // The step nearest t = 0: the last of settling's whole steps
                 // (or, had a re-estimate changed the step, within half a step).
                 if clock::reached(self.world.time, 0.0, self.world.dt) {
-                    main_started = true;
+                    run.main_started = true;
                     self.world.phase = Phase::Main;
                     self.world.settling_damping = 0.0;
                     self.world.load_scale = 1.0;
                     self.world.time = 0.0;
                     self.output.start_main(&mut self.world);
-                    schedule = clock::Schedule::new(0.0, self.output_interval);
+                    run.schedule = clock::Schedule::new(0.0, self.output_interval);
                 }
-            } else if !main_started {
-                main_started = true;
+            } else if !run.main_started {
+                run.main_started = true;
             }
-            if schedule.due(self.world.time, self.world.dt) {
+            if run.schedule.due(self.world.time, self.world.dt) {
                 self.tracker.observe(&self.world);
                 let sent = self.tracker.send(sinks);
                 match sent.and_then(|()| self.output.emit(&mut self.world, sinks)) {
@@ -447,22 +528,34 @@ impl Simulation {
                         break;
                     }
                 }
-                schedule.advance(self.world.time, self.world.dt);
+                run.schedule.advance(self.world.time, self.world.dt);
+                run.frames += 1;
                 if let Some(message) = self.output.balance_failure(self.world.time) {
                     status = RunStatus::NonFinite { message };
                     break;
                 }
+                if let Some(slot) = self.periodic_slot(run.frames)
+                    && let Err(message) = self.send_checkpoint(sinks, &run, wall, slot)
+                {
+                    status = RunStatus::RecordingFailed { message };
+                    break;
+                }
             }
-            if main_started && clock::reached(self.world.time, self.end_time, self.world.dt) {
+            if run.main_started && clock::reached(self.world.time, self.end_time, self.world.dt) {
+                resumable = true;
                 break;
             }
-            if stop.load(Ordering::Relaxed) || self.poll_commands() == Flow::Stop {
+            let stop_now = self
+                .stop_at
+                .is_some_and(|t| clock::reached(self.world.time, t, self.world.dt));
+            if stop_now || stop.load(Ordering::Relaxed) || self.poll_commands() == Flow::Stop {
                 status = RunStatus::Interrupted {
                     time: self.world.time,
                 };
+                resumable = true;
                 break;
             }
-            min_dt = min_dt.min(self.nominal_dt);
+            run.min_dt = run.min_dt.min(self.nominal_dt);
             let r = self.step();
             if let Err(e) = r {
                 // Keep what happened up to the failure: one last frame.
@@ -476,6 +569,14 @@ impl Simulation {
                 last_progress = Instant::now();
                 progress(&self.progress(start_time, wall));
             }
+        }
+        // The state the run ended in, before the books below are closed on it.
+        if resumable
+            && self.checkpoints.is_some()
+            && let Err(message) =
+                self.send_checkpoint(sinks, &run, wall, crate::record::checkpoint::LAST)
+        {
+            status = RunStatus::RecordingFailed { message };
         }
         progress(&self.progress(start_time, wall));
         // The balance at the state the run stopped in, whatever the stop.
@@ -494,8 +595,8 @@ impl Simulation {
         let summary = RunSummary {
             status,
             steps: self.world.step,
-            wall_seconds: wall.elapsed().as_secs_f64(),
-            time_step: min_dt,
+            wall_seconds: self.wall_before + wall.elapsed().as_secs_f64(),
+            time_step: run.min_dt,
             end_time: self.world.time,
             broken_springs: self.world.counters.broken_springs,
             separations: self.world.counters.separations,

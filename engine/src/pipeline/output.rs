@@ -7,10 +7,12 @@ use super::balance::Balance;
 use super::world::World;
 use crate::record::{BlockState, Frame, FrameSink, SinkError, SpringState, StageTiming};
 
-#[derive(Default)]
+#[derive(Default, serde::Serialize, serde::Deserialize)]
 pub struct Output {
     /// The energy balance, from the start of the run.
     balance: Balance,
+    /// Wall time: kept out of checkpoints, which hold only what the run computes.
+    #[serde(skip)]
     elapsed: Duration,
     calls: u64,
     /// Springs each block had at the start, for its damage fraction.
@@ -163,6 +165,11 @@ impl Output {
             counters,
             balance_error: 0.0,
         }
+    }
+
+    /// Sets the wall time spent so far (a run resumed from a checkpoint).
+    pub fn restore_elapsed(&mut self, elapsed: Duration) {
+        self.elapsed = elapsed;
     }
 
     pub fn timing(&self) -> StageTiming {

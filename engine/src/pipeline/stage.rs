@@ -3,6 +3,7 @@
 
 use std::time::{Duration, Instant};
 
+use super::checkpoint::CheckpointError;
 use super::world::World;
 use crate::record::StageTiming;
 
@@ -15,6 +16,25 @@ pub struct StageError(pub String);
 pub trait Stage: Send {
     fn name(&self) -> &'static str;
     fn run(&mut self, world: &mut World) -> Result<(), StageError>;
+    /// What the stage carries from one step to the next, encoded for a
+    /// checkpoint (`pipeline::checkpoint::encode`). A stage that keeps only
+    /// its configuration and scratch memory rebuilt every step keeps the
+    /// default: nothing.
+    fn save(&self) -> Result<Vec<u8>, CheckpointError> {
+        Ok(Vec::new())
+    }
+    /// Takes back what [`Stage::save`] wrote; the default accepts only nothing.
+    fn restore(&mut self, state: &[u8]) -> Result<(), CheckpointError> {
+        if state.is_empty() {
+            Ok(())
+        } else {
+            Err(CheckpointError::Mismatch(format!(
+                "stage `{}` keeps no state, the checkpoint holds {} bytes for it",
+                self.name(),
+                state.len()
+            )))
+        }
+    }
 }
 
 /// A stage with its accumulated wall time.

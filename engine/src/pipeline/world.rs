@@ -6,14 +6,14 @@ use crate::model::{Adjacency, BlockSet, InterfaceSet, Model, SpringSet};
 use crate::record::{Counters, Energies, Event, MemberRecord};
 
 /// Before t = 0 the static loads ramp in under heavy damping (DESIGN §3.4).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Phase {
     Settling,
     Main,
 }
 
 /// Motion of the ground (and the foundations that follow it) at this instant.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GroundState {
     pub displacement: Vector3<f64>,
     pub velocity: Vector3<f64>,
@@ -21,7 +21,7 @@ pub struct GroundState {
 }
 
 /// Everything the stages read and write.
-#[derive(Debug)]
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
 pub struct World {
     pub blocks: BlockSet,
     pub interfaces: InterfaceSet,

@@ -1,7 +1,7 @@
 //! Plain data a run emits. The viewer depends on the engine for these types only.
 
 /// Kind of structural member a block belongs to (DESIGN §3.2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[repr(u8)]
 pub enum MemberKind {
     Column = 0,
@@ -36,7 +36,7 @@ impl MemberKind {
 }
 
 /// Kind of a spring: which lattice of the section it represents, or a bar.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[repr(u8)]
 pub enum SpringKind {
     ConcreteShell = 0,
@@ -61,7 +61,19 @@ impl SpringKind {
 }
 
 /// Damage state of one spring, ordered by severity (DESIGN §3.3).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    PartialOrd,
+    Ord,
+    Hash,
+    serde::Serialize,
+    serde::Deserialize,
+)]
 #[repr(u8)]
 pub enum SpringState {
     #[default]
@@ -181,7 +193,7 @@ pub struct SpringRecord {
 }
 
 /// Static description of one structural member.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MemberRecord {
     pub kind: MemberKind,
     /// Human-readable label, e.g. "column C(1,0) storey 2".
@@ -202,7 +214,7 @@ pub struct ModelRecord {
 /// Energies at one instant \[J\]. The balance closes when
 /// `kinetic + potential + bond_work + damping + impact + friction - input_work`
 /// stays at its value at t = 0.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Energies {
     pub kinetic: f64,
     /// Gravitational potential relative to the configuration at t = 0.
@@ -272,7 +284,7 @@ impl Energies {
 }
 
 /// Counts shown by the viewer and the progress bar.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Counters {
     /// Springs removed (crushed or fractured) so far.
     pub broken_springs: u32,
@@ -308,7 +320,7 @@ pub struct Frame {
 }
 
 /// What caused an event in the failure sequence.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[repr(u8)]
 pub enum EventCause {
     Cracked = 0,
@@ -348,7 +360,7 @@ impl EventCause {
 }
 
 /// One entry of the failure sequence (like YADE's crack recorder).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Event {
     pub time: f64,
     pub cause: EventCause,

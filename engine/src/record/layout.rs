@@ -148,6 +148,7 @@ pub struct GrowingDatasets {
     pub summary: SummaryDatasets,
     pub balance_error: Dataset,
     pub response: super::response::ResponseDatasets,
+    pub checkpoint: super::checkpoint::CheckpointDatasets,
 }
 
 /// Handles of the summary datasets: empty until the run finishes, one row after
@@ -281,6 +282,7 @@ pub fn create_layout(file: &File, header: &RecordingHeader) -> hdf5::Result<Grow
     let summary = create_summary(&summary)?;
     let storeys = crate::metrics::Levels::of_model(&header.model).storey_heights();
     let response = super::response::create(file, &storeys)?;
+    let checkpoint = super::checkpoint::create(file)?;
     Ok(GrowingDatasets {
         time,
         positions,
@@ -298,6 +300,7 @@ pub fn create_layout(file: &File, header: &RecordingHeader) -> hdf5::Result<Grow
         summary,
         balance_error,
         response,
+        checkpoint,
     })
 }
 

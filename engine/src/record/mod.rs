@@ -1,6 +1,7 @@
 //! What a run produces, independent of where it goes: frames, events, the static
 //! model description, and the summary. The HDF5 recorder and reader live here too.
 
+pub mod checkpoint;
 mod checks;
 pub mod control;
 pub mod frame;
@@ -8,6 +9,7 @@ pub mod ground_motion;
 pub mod layout;
 pub mod reader;
 pub mod response;
+pub mod resume;
 pub mod sink;
 pub mod target;
 mod write_error;
@@ -16,11 +18,13 @@ pub mod writer;
 #[cfg(test)]
 mod tests;
 
+pub use checkpoint::{Checkpoint, SavedCheckpoint};
 pub use control::LiveCommand;
 pub use frame::*;
 pub use ground_motion::{AppliedComponent, AppliedGroundMotion};
 pub use reader::{Recording, RecordingError};
 pub use response::{ResponseHistory, ResponseSample};
+pub use resume::ResumeError;
 pub use sink::{ChannelSink, FrameSink, LiveMessage, SinkError};
 pub use target::Overwrite;
 pub use writer::Recorder;

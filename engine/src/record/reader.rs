@@ -212,6 +212,11 @@ impl Recording {
         Ok(recording)
     }
 
+    /// The open HDF5 file, for what has no reader of its own here.
+    pub(crate) fn file(&self) -> &File {
+        &self.file
+    }
+
     pub fn path(&self) -> &Path {
         &self.path
     }

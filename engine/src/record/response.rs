@@ -7,7 +7,7 @@ use hdf5::{Dataset, File, Group};
 use ndarray::IxDyn;
 
 /// The response of the frame at one output instant, SI units.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ResponseSample {
     pub time: f64,
     /// Per storey (ground storey first): mean horizontal displacement of the
@@ -94,6 +94,19 @@ pub fn create(file: &File, storey_heights: &[f64]) -> hdf5::Result<ResponseDatas
 }
 
 impl ResponseDatasets {
+    /// Every growing dataset with its name (for copying a recording).
+    pub(super) fn named(&self) -> [(&'static str, &Dataset); 7] {
+        [
+            (FLOOR_DISPLACEMENT, &self.floor_displacement),
+            (DRIFT_RATIO, &self.drift_ratio),
+            (BASE_REACTION, &self.base_reaction),
+            (ROOF_ACCELERATION, &self.roof_acceleration),
+            (GROUND_ACCELERATION, &self.ground[0]),
+            (GROUND_VELOCITY, &self.ground[1]),
+            (GROUND_DISPLACEMENT, &self.ground[2]),
+        ]
+    }
+
     /// Writes `r` as row `at` (the frame it belongs to).
     pub fn append(&self, at: usize, r: &ResponseSample) -> hdf5::Result<()> {
         use super::writer::put_rows;

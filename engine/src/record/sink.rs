@@ -1,5 +1,6 @@
 //! Where frames go: the HDF5 recorder, a live channel to the viewer, or both.
 
+use super::checkpoint::Checkpoint;
 use super::response::ResponseSample;
 use super::{Event, Frame, RecordingHeader, RunSummary};
 
@@ -21,6 +22,11 @@ pub trait FrameSink: Send {
     /// The response histories' row of the frame that follows (sinks that keep
     /// no histories ignore it).
     fn response(&mut self, _sample: &ResponseSample) -> Result<(), SinkError> {
+        Ok(())
+    }
+    /// A checkpoint of the state after the frames and events sent so far
+    /// (sinks that keep none ignore it).
+    fn checkpoint(&mut self, _checkpoint: &Checkpoint) -> Result<(), SinkError> {
         Ok(())
     }
     /// Flushes and closes; the summary is written last.

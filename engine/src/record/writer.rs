@@ -22,6 +22,7 @@ use hdf5::file::LibraryVersion;
 use hdf5::{Dataset, File, H5Type};
 use ndarray::ArrayViewD;
 
+use super::checkpoint::{Checkpoint, Rows};
 use super::layout::{self, GrowingDatasets, MessageString, NameString};
 use super::response::ResponseSample;
 use super::target::{self, Overwrite};
@@ -37,6 +38,8 @@ enum Command {
     Frame(Box<Frame>),
     Events(Vec<Event>),
     Response(Box<ResponseSample>),
+    /// Commit, then write the checkpoint.
+    Checkpoint(Box<Checkpoint>),
     /// Commit, then answer.
     Sync(Sender<()>),
     Finish(Box<RunSummary>),
@@ -97,6 +100,20 @@ impl Recorder {
         target::prepare(path, overwrite).map_err(|e| target_error(path, e))?;
         let partial = target::partial_path(path);
         let writer = FileWriter::create(&partial, header)?;
+        Self::start(path, partial, overwrite, header, writer)
+    }
+
+    /// Starts the writer thread on `writer`, the file at `partial` that
+    /// `finish` moves onto `path`.
+    pub(super) fn start(
+        path: &Path,
+        partial: PathBuf,
+        overwrite: Overwrite,
+        header: &RecordingHeader,
+        writer: FileWriter,
+    ) -> Result<Recorder, SinkError> {
+        let error = |message: String| sink_error(path, message);
+        let model = &header.model;
         let identity = target::identity(&partial);
         let blocks = model.blocks.len();
         let springs = model.springs.len();
@@ -230,6 +247,10 @@ impl FrameSink for Recorder {
         self.send(Command::Response(Box::new(sample.clone())))
     }
 
+    fn checkpoint(&mut self, checkpoint: &Checkpoint) -> Result<(), SinkError> {
+        self.send(Command::Checkpoint(Box::new(checkpoint.clone())))
+    }
+
     fn finish(mut self: Box<Self>, summary: &RunSummary) -> Result<(), SinkError> {
         self.send(Command::Finish(Box::new(summary.clone())))?;
         self.join_writer()?;
@@ -262,14 +283,14 @@ impl Drop for Recorder {
     }
 }
 
-fn target_error(path: &Path, e: target::TargetError) -> SinkError {
+pub(super) fn target_error(path: &Path, e: target::TargetError) -> SinkError {
     SinkError::Recording {
         path: path.display().to_string(),
         message: e.to_string(),
     }
 }
 
-fn sink_error(path: &Path, message: String) -> SinkError {
+pub(super) fn sink_error(path: &Path, message: String) -> SinkError {
     SinkError::Recording {
         path: path.display().to_string(),
         message,
@@ -277,25 +298,25 @@ fn sink_error(path: &Path, message: String) -> SinkError {
 }
 
 /// The open file and where the next rows go; owned by the writer thread.
-struct FileWriter {
+pub(super) struct FileWriter {
     path: PathBuf,
-    file: File,
-    sets: GrowingDatasets,
+    pub(super) file: File,
+    pub(super) sets: GrowingDatasets,
     /// Rows in the per-frame datasets other than `frames/time`.
-    frames: usize,
+    pub(super) frames: usize,
     /// Times of frames written but not yet committed.
     pending_times: Vec<f64>,
     /// Rows in the event datasets other than `events/time`.
-    events: usize,
+    pub(super) events: usize,
     pending_event_times: Vec<f64>,
     /// Rows in the response datasets.
-    responses: usize,
+    pub(super) responses: usize,
 }
 
 impl FileWriter {
     /// Creates `path`, which must not exist: a file already there is never
     /// touched. Once created, a failure to lay it out removes it again.
-    fn create(path: &Path, header: &RecordingHeader) -> Result<FileWriter, SinkError> {
+    pub(super) fn create(path: &Path, header: &RecordingHeader) -> Result<FileWriter, SinkError> {
         let file = File::with_options()
             .with_fapl(|p| p.libver_bounds(LibraryVersion::V110, LibraryVersion::V110))
             .create_excl(path)
@@ -348,6 +369,14 @@ impl FileWriter {
                             self.responses += 1;
                         })
                     }
+                    Command::Checkpoint(c) => self.commit().and_then(|()| {
+                        let rows = Rows {
+                            frames: self.frames as u64,
+                            events: self.events as u64,
+                            responses: self.responses as u64,
+                        };
+                        self.sets.checkpoint.write(&self.file, &c, rows)
+                    }),
                     // On failure `done` drops unanswered and `sync` reports the error.
                     Command::Sync(done) => self.commit().map(|()| {
                         let _ = done.send(());

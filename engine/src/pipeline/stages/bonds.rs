@@ -9,6 +9,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
 use crate::bond::SpringLaw;
+use crate::pipeline::checkpoint::{self, CheckpointError};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::World;
 use crate::record::{Event, EventCause, SpringState};
@@ -81,6 +82,35 @@ struct Geometry {
 impl Stage for Bonds {
     fn name(&self) -> &'static str {
         "bonds"
+    }
+
+    /// The previous step's bond loads and poses (for the trapezoidal work).
+    fn save(&self) -> Result<Vec<u8>, CheckpointError> {
+        checkpoint::encode(&(
+            &self.prev_force,
+            &self.prev_torque,
+            &self.prev_position,
+            &self.prev_orientation,
+            self.started,
+        ))
+    }
+
+    fn restore(&mut self, state: &[u8]) -> Result<(), CheckpointError> {
+        type Saved = (
+            Vec<Vector3<f64>>,
+            Vec<Vector3<f64>>,
+            Vec<Vector3<f64>>,
+            Vec<UnitQuaternion<f64>>,
+            bool,
+        );
+        let (f, t, x, q, started): Saved = checkpoint::decode(state)?;
+        for len in [f.len(), t.len(), x.len(), q.len()] {
+            checkpoint::same_len("bond stage blocks", len, self.prev_force.len())?;
+        }
+        (self.prev_force, self.prev_torque) = (f, t);
+        (self.prev_position, self.prev_orientation) = (x, q);
+        self.started = started;
+        Ok(())
     }
 
     fn run(&mut self, w: &mut World) -> Result<(), StageError> {

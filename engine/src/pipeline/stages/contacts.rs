@@ -6,7 +6,9 @@
 //! that last check: a frame swaying over or sinking onto the ground while every
 //! interface still holds must meet the ground and itself.
 
+use crate::contact::solver::SolverState;
 use crate::contact::{ContactParams, ContactSolver, GroundPlane, PairFilter, RestitutionLaw};
+use crate::pipeline::checkpoint::{self, CheckpointError};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::World;
 use crate::scene::{ContactSpec, RestitutionSpec};
@@ -98,6 +100,22 @@ fn moved_far(w: &World) -> bool {
 impl Stage for Contacts {
     fn name(&self) -> &'static str {
         "contacts"
+    }
+
+    /// The solver's state between steps, the pair filter and the removals seen.
+    fn save(&self) -> Result<Vec<u8>, CheckpointError> {
+        checkpoint::encode(&(self.solver.state(), &self.filter, &self.removed_seen))
+    }
+
+    fn restore(&mut self, state: &[u8]) -> Result<(), CheckpointError> {
+        let (solver, filter, seen): (SolverState, PairFilter, Vec<bool>) =
+            checkpoint::decode(state)?;
+        checkpoint::same_len("contact blocks", filter.len(), self.filter.len())?;
+        checkpoint::same_len("contact blocks", seen.len(), self.removed_seen.len())?;
+        self.solver.restore(solver);
+        self.filter = filter;
+        self.removed_seen = seen;
+        Ok(())
     }
 
     fn run(&mut self, w: &mut World) -> Result<(), StageError> {

@@ -4,10 +4,11 @@
 use nalgebra::Vector3;
 
 use super::bonds::cut;
+use crate::pipeline::checkpoint::{self, CheckpointError};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::{Phase, World};
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Action {
     Remove,
     Cut,
@@ -15,7 +16,7 @@ pub enum Action {
 }
 
 /// An event with its selection already resolved to blocks.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Scheduled {
     pub time: f64,
     pub blocks: Vec<usize>,
@@ -44,6 +45,16 @@ impl Events {
 impl Stage for Events {
     fn name(&self) -> &'static str {
         "events"
+    }
+
+    /// The events still to fire.
+    fn save(&self) -> Result<Vec<u8>, CheckpointError> {
+        checkpoint::encode(&self.pending)
+    }
+
+    fn restore(&mut self, state: &[u8]) -> Result<(), CheckpointError> {
+        self.pending = checkpoint::decode(state)?;
+        Ok(())
     }
 
     fn run(&mut self, w: &mut World) -> Result<(), StageError> {

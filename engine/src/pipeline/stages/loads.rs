@@ -3,6 +3,7 @@
 
 use nalgebra::Vector3;
 
+use crate::pipeline::checkpoint::{self, CheckpointError};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::World;
 
@@ -25,6 +26,18 @@ impl PointLoads {
 impl Stage for PointLoads {
     fn name(&self) -> &'static str {
         "loads"
+    }
+
+    /// Each load's force and point of application at the last step.
+    fn save(&self) -> Result<Vec<u8>, CheckpointError> {
+        checkpoint::encode(&self.last)
+    }
+
+    fn restore(&mut self, state: &[u8]) -> Result<(), CheckpointError> {
+        let last: Vec<Option<(Vector3<f64>, Vector3<f64>)>> = checkpoint::decode(state)?;
+        checkpoint::same_len("point loads", last.len(), self.loads.len())?;
+        self.last = last;
+        Ok(())
     }
 
     fn run(&mut self, w: &mut World) -> Result<(), StageError> {
