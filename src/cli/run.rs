@@ -1,4 +1,6 @@
-//! `rubble run SCENE [-o FILE]`: simulate a scene to an HDF5 recording.
+//! `rubble run SCENE [-o FILE]`: simulate a scene to an HDF5 recording;
+//! `rubble run SCENE --resume FILE`: continue a stopped run from its last
+//! checkpoint into the same recording (`engine::pipeline::checkpoint`).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -19,8 +21,21 @@ pub struct RunArgs {
     pub scene: PathBuf,
     /// Recording to write (HDF5); default: out/<scene name>.h5, or
     /// out/<scene name>-2.h5, -3, ... when that is taken.
-    #[arg(short, long)]
+    #[arg(short, long, conflicts_with = "resume")]
     pub output: Option<PathBuf>,
+    /// Continue the stopped run recorded in FILE (interrupted, killed, or
+    /// stopped by --stop-at) from its last checkpoint, into the same
+    /// recording; FILE may be the recording or its `.partial.h5` file.
+    #[arg(long, value_name = "FILE")]
+    pub resume: Option<PathBuf>,
+    /// Stop at this scene time [s] as an interrupt would, leaving a recording
+    /// that --resume continues.
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    pub stop_at: Option<f64>,
+    /// Frames between two checkpoints in the recording (0: only when the run
+    /// ends); a killed run resumes from the last one.
+    #[arg(long, value_name = "FRAMES", default_value_t = DEFAULT_CHECKPOINT_EVERY)]
+    pub checkpoint_every: u64,
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,
@@ -39,31 +54,55 @@ pub fn default_output(scene: &Path) -> PathBuf {
     outputs::numbered_recording(scene)
 }
 
+/// Default of `--checkpoint-every`: a run killed outright loses at most the
+/// 50 frames since its last checkpoint, while the state (larger than a
+/// frame) is written once per 50 frames.
+pub const DEFAULT_CHECKPOINT_EVERY: u64 = 50;
+
 /// Exit status of a run whose recording could not be written.
 pub const EXIT_WRITE_FAILED: u8 = 3;
 
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let scene = engine::scene::load(&args.scene)?;
     let overwrite = outputs::overwrite(args.force);
-    let output = args
-        .output
-        .clone()
-        .unwrap_or_else(|| default_output(&args.scene));
+    if let Some(t) = args.stop_at.filter(|t| !t.is_finite()) {
+        anyhow::bail!("--stop-at {t}: the time must be a finite number of seconds");
+    }
+    let output = match &args.resume {
+        Some(file) => engine::record::resume::resume_target(file),
+        None => args
+            .output
+            .clone()
+            .unwrap_or_else(|| default_output(&args.scene)),
+    };
     let map = outputs::debris_map_path(&output);
-    let mut written = vec![output.as_path()];
+    let inputs = outputs::scene_inputs(&args.scene, &scene);
+    // A resumed run writes its own recording again, and its debris map.
+    let map_overwrite = if args.resume.is_some() {
+        Overwrite::Replace
+    } else {
+        overwrite
+    };
+    let mut written = Vec::new();
+    if args.resume.is_none() {
+        written.push(output.as_path());
+    }
     if scene.effects.contacts {
         written.push(&map);
     }
-    outputs::check(
-        &written,
-        &outputs::scene_inputs(&args.scene, &scene),
-        overwrite,
-    )?;
+    outputs::check(&written, &inputs, map_overwrite)?;
     let max_bytes = (args.max_memory_gb.max(0.0) * (1u64 << 30) as f64) as u64;
     engine::model::size::check(&scene, max_bytes)?;
     let model = engine::model::Model::from_scene(&scene);
     let mut sim = Simulation::new(&scene, model)?;
-    let recorder = create_recorder_with(&output, &sim, overwrite)?;
+    sim.enable_checkpoints(args.checkpoint_every);
+    if let Some(t) = args.stop_at {
+        sim.stop_at(t);
+    }
+    let recorder = match &args.resume {
+        Some(file) => resume_recorder(file, &mut sim, &inputs, overwrite)?,
+        None => create_recorder_with(&output, &sim, overwrite)?,
+    };
     let partial = recorder.partial_path().to_path_buf();
     let mut sinks: Vec<Box<dyn FrameSink>> = vec![Box::new(recorder)];
 
@@ -94,8 +133,54 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         );
         return Ok(ExitCode::from(EXIT_WRITE_FAILED));
     }
-    report_with(&sim, &summary, &output, &scene, overwrite)?;
+    report_with(&sim, &summary, &output, &scene, map_overwrite)?;
+    if let RunStatus::Interrupted { time } = summary.status {
+        println!(
+            "stopped    at t = {time:.6} s; continue with: rubble run {} --resume {}",
+            args.scene.display(),
+            output.display()
+        );
+        // A stop asked for with --stop-at is the run doing what it was told.
+        if super::signals::received().is_none() && args.stop_at.is_some() {
+            return Ok(ExitCode::SUCCESS);
+        }
+    }
     Ok(exit_code(&summary.status))
+}
+
+/// Takes the last sound checkpoint of the recording `file` into `sim` and
+/// opens the recording to go on from it; refuses (with the reason) a
+/// recording that cannot be resumed by this scene.
+fn resume_recorder(
+    file: &Path,
+    sim: &mut Simulation,
+    inputs: &[PathBuf],
+    overwrite: Overwrite,
+) -> anyhow::Result<Recorder> {
+    if let Some(input) = inputs
+        .iter()
+        .find(|i| engine::record::target::same_file(file, i))
+    {
+        anyhow::bail!(
+            "{}: this is an input of the run ({}), not a recording",
+            file.display(),
+            input.display()
+        );
+    }
+    let (saved, notes) = engine::record::resume::latest_checkpoint(file, &sim.scene_sha256())?;
+    for note in notes {
+        eprintln!("warning: {}: {note}", file.display());
+    }
+    sim.restore(&saved.state, &saved.wall)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
+    println!(
+        "resuming   {} from t = {:.6} s (step {}, frame {})",
+        file.display(),
+        saved.time,
+        saved.step,
+        saved.rows.frames
+    );
+    Ok(Recorder::resume(file, sim.header(), &saved, overwrite)?)
 }
 
 /// A flag that Ctrl-C, SIGTERM and SIGHUP raise: the run then stops at the next
