@@ -30,7 +30,7 @@ pub const RESIDUAL: f64 = 0.2;
 pub const SOFTENING: f64 = 0.02;
 
 /// The buckling limit of one bar spring, in force and deformation.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BucklingLaw {
     /// Deformation at which the cover at the bar crushes, `−ε_cu l_r` \[m\]
     /// (negative: compression).

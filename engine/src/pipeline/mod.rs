@@ -2,6 +2,7 @@
 //! loop with settling, output, energy bookkeeping and non-finite checks.
 
 pub mod registry;
+pub mod checkpoint;
 pub mod stage;
 pub mod stages;
 pub mod world;
@@ -76,6 +77,17 @@ pub struct Simulation {
     commands: Option<crossbeam_channel::Receiver<LiveCommand>>,
     /// The capacity curve a pushover fills.
     capacity: Option<crate::pushover::SharedCurve>,
+    /// Checkpoints for the sinks: `None` for none, else every that many
+    /// frames (0: only when the run ends) and when the run ends.
+    checkpoints: Option<u64>,
+    /// Time at which the run stops as if interrupted (`--stop-at`).
+    stop_at: Option<f64>,
+    /// What the run is made of (`checkpoint::scene_sha256`).
+    scene_sha256: [u8; 32],
+    /// Where a restored checkpoint left the loop, for the next `run`.
+    resume: Option<checkpoint::RunState>,
+    /// Wall seconds of the run before the checkpoint it was resumed from.
+    wall_before: f64,
 }
 
 /// What the loop does after reading the live commands.
@@ -104,9 +116,11 @@ impl Simulation {
             world: &world,
             header: &mut header,
             capacity: None,
+            motion_sha256: None,
         };
         let stages = registry::build(&mut setup)?;
         let capacity = setup.capacity.take();
+        let scene_sha256 = checkpoint::scene_sha256(&scene.text, setup.motion_sha256.as_ref());
         let fx = &scene.effects;
         let estimate = stable_estimate(scene, &world)?;
         let footprint = crate::metrics::Footprint::of(&world);
@@ -133,6 +147,11 @@ impl Simulation {
             debris: None,
             commands: None,
             capacity,
+            checkpoints: None,
+            stop_at: None,
+            scene_sha256,
+            resume: None,
+            wall_before: 0.0,
         };
         sim.nominal_dt = sim.choose_step()?;
         sim.world.dt = sim.nominal_dt;
@@ -194,6 +213,73 @@ impl Simulation {
             action: Action::Remove,
         };
         stages::events::apply(&mut self.world, &event);
+    }
+
+    /// Hands the sinks a checkpoint every `every_frames` frames (none
+    /// periodic for 0) and one when the run ends, unless it ends in a
+    /// non-finite state or a failed write (see `checkpoint`).
+    pub fn enable_checkpoints(&mut self, every_frames: u64) {
+        self.checkpoints = Some(every_frames);
+    }
+
+    /// Stops the run at the step nearest `time` as an interrupt would: the
+    /// status is interrupted, and with checkpoints on the run can be resumed.
+    pub fn stop_at(&mut self, time: f64) {
+        self.stop_at = Some(time);
+    }
+
+    /// SHA-256 of the scene text and the ground motion the run applies.
+    pub fn scene_sha256(&self) -> [u8; 32] {
+        self.scene_sha256
+    }
+
+    /// Sends the checkpoint of the state now to the sinks.
+    fn send_checkpoint(
+        &self,
+        sinks: &mut [Box<dyn FrameSink>],
+        run: &checkpoint::RunState,
+        wall: Instant,
+        slot: usize,
+    ) -> Result<(), String> {
+        let c = self
+            .checkpoint(run, wall.elapsed().as_secs_f64(), slot)
+            .map_err(|e| e.to_string())?;
+        for s in sinks.iter_mut() {
+            s.checkpoint(&c).map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+
+    /// The periodic slot due after the `frames`-th frame, if one is.
+    fn periodic_slot(&self, frames: u64) -> Option<usize> {
+        match self.checkpoints {
+            Some(every) if every > 0 && frames.is_multiple_of(every) => {
+                Some(((frames / every) % 2) as usize)
+            }
+            _ => None,
+        }
+    }
+
+    /// The loop's state at the start of a fresh run: the clock at the start
+    /// of settling (a whole number of steps ending on t = 0, see `clock`).
+    fn begin_run(&mut self) -> checkpoint::RunState {
+        let start_time = self.settling.map_or(0.0, |s| {
+            -(clock::settling_steps(s.duration, self.nominal_dt) as f64) * self.nominal_dt
+        });
+        self.world.time = start_time;
+        self.world.dt = self.nominal_dt;
+        if let Some(s) = self.settling {
+            self.world.phase = Phase::Settling;
+            self.world.settling_damping = s.damping;
+        }
+        self.output.begin(&mut self.world, self.spring_failure);
+        checkpoint::RunState {
+            start_time,
+            min_dt: self.nominal_dt,
+            schedule: clock::Schedule::new(start_time, self.output_interval),
+            main_started: self.settling.is_none(),
+            frames: 0,
+        }
     }
 
     /// The recording header (static model, scene text).
@@ -351,34 +437,50 @@ impl Simulation {
         progress: &mut dyn FnMut(&Progress),
     ) -> RunSummary {
         let wall = Instant::now();
-        let start_time = self.begin_run();
-        let mut min_dt = self.nominal_dt;
+        // A restored checkpoint goes on where it was taken, between two steps.
+        let mut run = match self.resume.take() {
+            Some(run) => run,
+            None => self.begin_run(),
+        };
+        let start_time = run.start_time;
+        // Whether the loop stopped between two steps, where a checkpoint can
+        // be taken (not in the middle of an output instant).
+        let mut resumable = false;
         let mut last_progress = Instant::now();
-        let mut schedule = clock::Schedule::new(start_time, self.output_interval);
-        let mut main_started = self.settling.is_none();
-        let status = loop {
-            if !main_started && self.settle(start_time) {
-                main_started = true;
-                schedule = clock::Schedule::new(0.0, self.output_interval);
+        let mut status = loop {
+            if !run.main_started && self.settle(start_time) {
+                run.main_started = true;
+                run.schedule = clock::Schedule::new(0.0, self.output_interval);
             }
-            if schedule.due(self.world.time, self.world.dt) {
+            if run.schedule.due(self.world.time, self.world.dt) {
                 if let Err(e) = self.output_instant(sinks) {
                     break self.status_after_output(&e);
                 }
-                schedule.advance(self.world.time, self.world.dt);
+                run.schedule.advance(self.world.time, self.world.dt);
+                run.frames += 1;
                 if let Some(message) = self.output.balance_failure(self.world.time) {
                     break RunStatus::NonFinite { message };
                 }
+                if let Some(slot) = self.periodic_slot(run.frames)
+                    && let Err(message) = self.send_checkpoint(sinks, &run, wall, slot)
+                {
+                    break RunStatus::RecordingFailed { message };
+                }
             }
-            if main_started && clock::reached(self.world.time, self.end_time, self.world.dt) {
+            if run.main_started && clock::reached(self.world.time, self.end_time, self.world.dt) {
+                resumable = true;
                 break RunStatus::Completed;
             }
-            if stop.load(Ordering::Relaxed) || self.poll_commands() == Flow::Stop {
+            let stop_now = self
+                .stop_at
+                .is_some_and(|t| clock::reached(self.world.time, t, self.world.dt));
+            if stop_now || stop.load(Ordering::Relaxed) || self.poll_commands() == Flow::Stop {
+                resumable = true;
                 break RunStatus::Interrupted {
                     time: self.world.time,
                 };
             }
-            min_dt = min_dt.min(self.nominal_dt);
+            run.min_dt = run.min_dt.min(self.nominal_dt);
             if let Err(e) = self.step() {
                 break self.last_frame_after(&e, sinks);
             }
@@ -387,13 +489,21 @@ impl Simulation {
                 progress(&self.progress(start_time, wall));
             }
         };
+        // The state the run ended in, before the books below are closed on it.
+        if resumable
+            && self.checkpoints.is_some()
+            && let Err(message) =
+                self.send_checkpoint(sinks, &run, wall, crate::record::checkpoint::LAST)
+        {
+            status = RunStatus::RecordingFailed { message };
+        }
         progress(&self.progress(start_time, wall));
         let metrics = self.finish_reports();
         let mut summary = RunSummary {
             status,
             steps: self.world.step,
-            wall_seconds: wall.elapsed().as_secs_f64(),
-            time_step: min_dt,
+            wall_seconds: self.wall_before + wall.elapsed().as_secs_f64(),
+            time_step: run.min_dt,
             end_time: self.world.time,
             broken_springs: self.world.counters.broken_springs,
             separations: self.world.counters.separations,
@@ -417,22 +527,6 @@ impl Simulation {
         summary
     }
 
-    /// Puts the clock at the start (settling is a whole number of steps ending
-    /// on t = 0, see `clock`), enters the settling phase if there is one and
-    /// takes the energy reference; returns the start time \[s\].
-    fn begin_run(&mut self) -> f64 {
-        let start_time = self.settling.map_or(0.0, |s| {
-            -(clock::settling_steps(s.duration, self.nominal_dt) as f64) * self.nominal_dt
-        });
-        self.world.time = start_time;
-        self.world.dt = self.nominal_dt;
-        if let Some(s) = self.settling {
-            self.world.phase = Phase::Settling;
-            self.world.settling_damping = s.damping;
-        }
-        self.output.begin(&mut self.world, self.spring_failure);
-        start_time
-    }
 
     /// Settling: ramps the static loads in; at the step nearest t = 0 (the last
     /// of settling's whole steps or, had a re-estimate changed the step, within

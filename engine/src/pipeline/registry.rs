@@ -99,6 +99,9 @@ pub struct Setup<'a> {
     pub header: &'a mut RecordingHeader,
     /// The capacity curve a pushover fills, shared with the simulation.
     pub capacity: Option<crate::pushover::SharedCurve>,
+    /// SHA-256 of the ground motion as applied, part of the run's identity
+    /// that a checkpoint is taken back into (`checkpoint::scene_sha256`).
+    pub motion_sha256: Option<[u8; 32]>,
 }
 
 /// Builds an effect's stages for a scene; none when the scene does not call

@@ -6,14 +6,14 @@ use crate::model::{Adjacency, BlockSet, InterfaceSet, Model, SpringSet};
 use crate::record::{Counters, Energies, Event, MemberRecord};
 
 /// Before t = 0 the static loads ramp in under heavy damping (docs/ARCHITECTURE.md, "The step").
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Phase {
     Settling,
     Main,
 }
 
 /// Motion of the ground (and the foundations that follow it) at this instant.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GroundState {
     pub displacement: Vector3<f64>,
     pub velocity: Vector3<f64>,
@@ -23,7 +23,7 @@ pub struct GroundState {
 /// Changes to the topology since a stage that keeps its own view of it (the
 /// contact pair filter) last took them: filled where they happen (the bonds
 /// and events stages), taken with [`std::mem::take`] or drained by the reader.
-#[derive(Debug, Default)]
+#[derive(Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Changes {
     /// Interfaces that separated.
     pub separated: Vec<u32>,
@@ -32,7 +32,7 @@ pub struct Changes {
 }
 
 /// Everything the stages read and write.
-#[derive(Debug)]
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
 pub struct World {
     pub blocks: BlockSet,
     pub interfaces: InterfaceSet,

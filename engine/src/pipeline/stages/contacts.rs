@@ -6,8 +6,10 @@
 //! that last check: a frame swaying over or sinking onto the ground while every
 //! interface still holds must meet the ground and itself.
 
+use crate::contact::solver::SolverState;
 use crate::contact::{ContactParams, ContactSolver, GroundPlane, PairFilter};
 use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
+use crate::pipeline::checkpoint::{self, CheckpointError};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::World;
 use crate::scene::ContactSpec;
@@ -98,6 +100,20 @@ fn moved_far(w: &World) -> bool {
 impl Stage for Contacts {
     fn name(&self) -> &'static str {
         "contacts"
+    }
+
+    /// The solver's state between steps and the pair filter (the topology
+    /// changes not yet taken travel with the world).
+    fn save(&self) -> Result<Vec<u8>, CheckpointError> {
+        checkpoint::encode(&(self.solver.state(), &self.filter))
+    }
+
+    fn restore(&mut self, state: &[u8]) -> Result<(), CheckpointError> {
+        let (solver, filter): (SolverState, PairFilter) = checkpoint::decode(state)?;
+        checkpoint::same_len("contact blocks", filter.len(), self.filter.len())?;
+        self.solver.restore(solver);
+        self.filter = filter;
+        Ok(())
     }
 
     fn run(&mut self, w: &mut World) -> Result<(), StageError> {

@@ -5,6 +5,7 @@ use nalgebra::Vector3;
 
 use super::bonds::cut;
 use crate::pipeline::registry::{Effect, EffectId, Placed, Setup, Slot};
+use crate::pipeline::checkpoint::{self, CheckpointError};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::{Phase, World};
 use crate::scene::EventAction;
@@ -37,7 +38,7 @@ fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, crate::scene::SceneError> {
     })
 }
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Action {
     Remove,
     Cut,
@@ -45,7 +46,7 @@ pub enum Action {
 }
 
 /// An event with its selection already resolved to blocks.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Scheduled {
     pub time: f64,
     pub blocks: Vec<usize>,
@@ -74,6 +75,16 @@ impl Events {
 impl Stage for Events {
     fn name(&self) -> &'static str {
         "events"
+    }
+
+    /// The events still to fire.
+    fn save(&self) -> Result<Vec<u8>, CheckpointError> {
+        checkpoint::encode(&self.pending)
+    }
+
+    fn restore(&mut self, state: &[u8]) -> Result<(), CheckpointError> {
+        self.pending = checkpoint::decode(state)?;
+        Ok(())
     }
 
     fn run(&mut self, w: &mut World) -> Result<(), StageError> {

@@ -25,6 +25,7 @@ fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, crate::scene::SceneError> {
     };
     let built = crate::loads::applied::build(g)?;
     s.header.ground_motion = Some(built.applied);
+    s.motion_sha256 = Some(crate::pipeline::checkpoint::motion_sha256(&built.motion));
     Ok(vec![Placed::new(
         Slot::Impose,
         GroundShaking::new(s.world, built.motion, built.start),
