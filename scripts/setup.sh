@@ -34,6 +34,9 @@ fi
 [ -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || need+=(fonts-dejavu-core)
 # The window smoke test runs under a virtual X server.
 command -v xvfb-run >/dev/null 2>&1 || need+=(xvfb xauth)
+# The sweep test brings up a single-node Slurm (slurmctld, slurmd) with munge.
+command -v slurmctld >/dev/null 2>&1 || need+=(slurm-wlm)
+command -v munged >/dev/null 2>&1 || need+=(munge)
 
 if [ ${#need[@]} -gt 0 ]; then
     sudo=""

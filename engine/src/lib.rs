@@ -16,3 +16,4 @@ pub mod pipeline;
 pub mod record;
 pub mod scene;
 pub mod study;
+pub mod sweep;

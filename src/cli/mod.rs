@@ -18,6 +18,7 @@ mod render;
 pub mod run;
 mod signals;
 pub mod study;
+mod sweep;
 mod view;
 
 #[derive(Parser, Debug)]
@@ -53,6 +54,11 @@ pub enum Command {
     View(view::ViewArgs),
     /// Draw a recording off-screen to PNG (one instant or a series, optionally a GIF).
     Render(render::RenderArgs),
+    /// Many runs of a scene (records, intensities, IDA, any key) locally or on Slurm, with fragility.
+    Sweep {
+        #[command(subcommand)]
+        what: sweep::SweepCommand,
+    },
 }
 
 pub fn dispatch(cli: Cli) -> anyhow::Result<ExitCode> {
@@ -64,5 +70,6 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Export(args) => export::run(args),
         Command::View(args) => view::run(args),
         Command::Render(args) => render::run(args),
+        Command::Sweep { what } => sweep::run(what),
     }
 }

@@ -7,7 +7,7 @@
 mod error;
 mod file;
 mod kind;
-mod locate;
+pub(crate) mod locate;
 mod material;
 mod ranges;
 mod section;
