@@ -17,3 +17,4 @@ pub mod pushover;
 pub mod record;
 pub mod scene;
 pub mod study;
+pub mod sweep;

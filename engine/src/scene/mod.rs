@@ -8,7 +8,7 @@ mod error;
 mod file;
 pub mod initial;
 mod kind;
-mod locate;
+pub(crate) mod locate;
 mod material;
 pub mod pushover;
 mod ranges;
