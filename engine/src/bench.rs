@@ -112,3 +112,5 @@ pub fn measure(storeys: usize, bays: usize, steps: u64) -> Throughput {
         bond_wall,
     }
 }
+
+pub mod debris;

@@ -3,6 +3,7 @@
 //! what was put in, and the physical outcome.
 
 mod common;
+mod loose;
 
 use std::sync::atomic::AtomicBool;
 
@@ -10,128 +11,33 @@ use nalgebra::{UnitQuaternion, Vector3};
 use proptest::prelude::*;
 
 use common::MATERIALS;
-use engine::contact::ContactParams;
-use engine::model::{BlockInfo, Model};
-use engine::pipeline::stages::{contacts::Contacts, gravity::Gravity, integrate};
-use engine::pipeline::{MIN_CRITICAL_STEP, Simulation, Stage, World};
-use engine::record::{
-    Energies, Event, Frame, FrameSink, MemberKind, RunStatus, RunSummary, SinkError,
-};
+use engine::model::Model;
+use engine::pipeline::{MIN_CRITICAL_STEP, Simulation};
+use engine::record::{Energies, Event, Frame, FrameSink, RunStatus, RunSummary, SinkError};
 use engine::scene::{self, G};
+use loose::{Loose, block};
 
 // ---------------------------------------------------------------- loose blocks
-
-/// Loose blocks through the pipeline's own stages: drift, gravity, kick, contacts.
-struct Loose {
-    w: World,
-    stages: Vec<Box<dyn Stage>>,
-}
-
-fn info() -> BlockInfo {
-    BlockInfo {
-        kind: MemberKind::Beam,
-        member: 0,
-        storey: 0,
-        grid: [0, 0],
-    }
-}
-
-impl Loose {
-    fn new(model: Model, dt: f64, gravity: bool, params: ContactParams) -> Loose {
-        let mut w = World::new(model);
-        if gravity {
-            w.gravity = Vector3::new(0.0, 0.0, -G);
-        }
-        w.dt = dt;
-        let contacts = Contacts::new(&w, params, 0.0);
-        let mut stages: Vec<Box<dyn Stage>> = vec![Box::new(integrate::Drift)];
-        if gravity {
-            stages.push(Box::new(Gravity));
-        }
-        stages.push(Box::new(integrate::Kick));
-        stages.push(Box::new(contacts));
-        Loose { w, stages }
-    }
-
-    fn step(&mut self) {
-        for s in &mut self.stages {
-            s.run(&mut self.w).unwrap();
-        }
-        let b = &self.w.blocks;
-        for i in 0..b.len() {
-            assert!(
-                b.position[i]
-                    .iter()
-                    .chain(b.velocity[i].iter())
-                    .chain(b.angular_momentum[i].iter())
-                    .all(|x| x.is_finite()),
-                "block {i} went non-finite at t = {}",
-                self.w.time
-            );
-        }
-    }
-
-    /// Kinetic plus gravitational potential energy [J].
-    fn energy(&self) -> f64 {
-        self.w.kinetic_energy() + self.w.potential_energy()
-    }
-
-    /// Largest energy allowed: the start plus what velocity Verlet shows at
-    /// rest. A resting block leaves each step at ½gΔt upward (the contact
-    /// impulse of a whole step comes after the second half-kick), so its
-    /// end-of-step energy sits up to ½m(gΔt)² above its true value.
-    fn ceiling(&self, e0: f64) -> f64 {
-        let b = &self.w.blocks;
-        let g_dt = self.w.gravity.norm() * self.w.dt;
-        let slack: f64 = (0..b.len())
-            .filter(|&i| !b.kinematic[i])
-            .map(|i| 0.5 * b.mass[i] * g_dt * g_dt)
-            .sum();
-        e0 + slack + 1e-9 * e0.abs()
-    }
-}
-
-/// A concrete block (density 2500) centred at `c` with half-extents `h`.
-fn add(m: &mut Model, c: [f64; 3], h: [f64; 3], kinematic: bool) -> usize {
-    let h = Vector3::from(h);
-    let mass = 2500.0 * 8.0 * h.x * h.y * h.z;
-    m.blocks.push(Vector3::from(c), h, mass, kinematic, info())
-}
-
-fn orient(m: &mut Model, i: usize, q: UnitQuaternion<f64>) {
-    let b = &mut m.blocks;
-    b.orientation[i] = q;
-    b.rotation[i] = q.to_rotation_matrix().into_inner();
-    b.refresh_angular_velocity(i);
-}
-
-fn lowest(w: &World, i: usize) -> f64 {
-    let b = &w.blocks;
-    let reach: f64 = (0..3)
-        .map(|j| (b.rotation[i][(2, j)] * b.half_extents[i][j]).abs())
-        .sum();
-    b.position[i].z - reach
-}
+//
+// Scenes of loose cuboids run by the production step (`loose`). Against the
+// loop of the pipeline's stages these cases once had to themselves, the scene
+// gives the contact stage its default sweep budget (`max_iterations = 50`,
+// was 32) and orientations pass through degrees: results move at rounding
+// level, the assertions are unchanged.
 
 /// A 0.5 m cube at 50 m/s onto the ground: no tunnelling, it leaves at e(50)·50.
 #[test]
 fn impact_at_50_m_per_s_rebounds_at_e_and_does_not_tunnel() {
-    let mut m = Model::default();
-    add(&mut m, [0.0, 0.0, 0.3], [0.25, 0.25, 0.25], false);
-    m.blocks.velocity[0] = Vector3::new(0.0, 0.0, -50.0);
-    let params = ContactParams::default();
-    let mut s = Loose::new(m, 1e-3, true, params);
+    let cube = block([0.0, 0.0, 0.3], [0.25, 0.25, 0.25]).moving(Vector3::new(0.0, 0.0, -50.0));
+    let mut s = Loose::new(&[cube], true, 1e-3);
+    let params = s.params();
     let e0 = s.energy();
     let mut after = None;
     for _ in 0..200 {
         s.step();
-        assert!(
-            lowest(&s.w, 0) > -0.25 * 0.25,
-            "tunnelled: {}",
-            lowest(&s.w, 0)
-        );
+        assert!(s.lowest(0) > -0.25 * 0.25, "tunnelled: {}", s.lowest(0));
         assert!(s.energy() <= s.ceiling(e0), "energy rose");
-        let vz = s.w.blocks.velocity[0].z;
+        let vz = s.w().blocks.velocity[0].z;
         if after.is_none() && vz > 0.0 {
             after = Some(vz);
         }
@@ -144,7 +50,7 @@ fn impact_at_50_m_per_s_rebounds_at_e_and_does_not_tunnel() {
     );
     assert!((up - e * 50.0).abs() < 0.05 * e * 50.0, "{up}");
     assert!(
-        s.w.blocks.angular_velocity[0].norm() < 1e-6,
+        s.w().blocks.angular_velocity[0].norm() < 1e-6,
         "flat: no spin"
     );
 }
@@ -153,64 +59,59 @@ fn impact_at_50_m_per_s_rebounds_at_e_and_does_not_tunnel() {
 /// corners at once: it must not spin up, and it comes to rest on them.
 #[test]
 fn slab_landing_flat_on_four_corners_does_not_spin() {
-    let mut m = Model::default();
-    for (x, y) in [(-1.5, -1.5), (1.5, -1.5), (1.5, 1.5), (-1.5, 1.5)] {
-        add(&mut m, [x, y, 0.5], [0.15, 0.15, 0.5], true);
-    }
-    let slab = add(
-        &mut m,
-        [0.0, 0.0, 1.0 + 0.1 + 0.5],
-        [1.65, 1.65, 0.1],
-        false,
-    );
-    let mut s = Loose::new(m, 1e-3, true, ContactParams::default());
+    let mut blocks: Vec<_> = [(-1.5, -1.5), (1.5, -1.5), (1.5, 1.5), (-1.5, 1.5)]
+        .into_iter()
+        .map(|(x, y)| block([x, y, 0.5], [0.15, 0.15, 0.5]).fixed())
+        .collect();
+    let slab = blocks.len();
+    blocks.push(block([0.0, 0.0, 1.0 + 0.1 + 0.5], [1.65, 1.65, 0.1]));
+    let mut s = Loose::new(&blocks, true, 1e-3);
     let e0 = s.energy();
     let mut max_spin: f64 = 0.0;
     for _ in 0..2000 {
         s.step();
-        max_spin = max_spin.max(s.w.blocks.angular_velocity[slab].norm());
+        max_spin = max_spin.max(s.w().blocks.angular_velocity[slab].norm());
         assert!(s.energy() <= s.ceiling(e0));
     }
-    let b = &s.w.blocks;
+    let b = &s.w().blocks;
     println!("slab on four posts: largest spin {max_spin:.2e} rad/s");
     // Corner speed from spin below 1e-4 of the 3.1 m/s impact speed.
     assert!(max_spin < 1e-4 * 3.1 / 2.3, "spin {max_spin}");
     assert!(b.position[slab].xy().norm() < 1e-5);
-    assert!(
-        (lowest(&s.w, slab) - 1.0).abs() < 1e-3,
-        "rests on the posts"
-    );
-    assert!(s.w.kinetic_energy() < 1e-3 * (e0 - s.energy()));
+    assert!((s.lowest(slab) - 1.0).abs() < 1e-3, "rests on the posts");
+    assert!(s.w().kinetic_energy() < 1e-3 * (e0 - s.energy()));
 }
 
 /// Twenty blocks stacked on the ground, alternately offset by 2 cm, rest for
 /// 5 s with less than 1 mm drift.
 #[test]
 fn stack_of_20_rests_without_drift() {
-    let mut m = Model::default();
     let h = [0.4, 0.3, 0.25];
-    for k in 0..20 {
-        let dx = if k % 2 == 0 { 0.02 } else { -0.02 };
-        add(&mut m, [dx, 0.0, h[2] * (2 * k + 1) as f64], h, false);
-    }
-    let start = m.blocks.position.clone();
-    let mut s = Loose::new(m, 1e-3, true, ContactParams::default());
+    let stack: Vec<_> = (0..20)
+        .map(|k| {
+            let dx = if k % 2 == 0 { 0.02 } else { -0.02 };
+            block([dx, 0.0, h[2] * (2 * k + 1) as f64], h)
+        })
+        .collect();
+    let mut s = Loose::new(&stack, true, 1e-3);
+    let start = s.w().blocks.position.clone();
     let e0 = s.energy();
     for _ in 0..5000 {
         s.step();
         assert!(s.energy() <= s.ceiling(e0));
     }
-    let drift =
-        s.w.blocks
-            .position
-            .iter()
-            .zip(&start)
-            .map(|(a, b)| (a - b).norm())
-            .fold(0.0, f64::max);
+    let drift = s
+        .w()
+        .blocks
+        .position
+        .iter()
+        .zip(&start)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
     println!("stack of 20: largest drift {drift:.2e} m");
     assert!(drift < 1e-3, "drift {drift}");
     for i in 0..20 {
-        assert!(s.w.blocks.angular_velocity[i].norm() < 1e-4);
+        assert!(s.w().blocks.angular_velocity[i].norm() < 1e-4);
     }
 }
 
@@ -224,23 +125,23 @@ fn block_spinning_at_100_rad_per_s_keeps_momentum_and_energy() {
         ("intermediate", Vector3::new(0.02, 1.0, 0.01)),
         ("major", Vector3::new(0.02, 0.01, 1.0)),
     ] {
-        let mut m = Model::default();
-        add(&mut m, [0.0, 0.0, 10.0], [0.6, 0.35, 0.15], false);
-        let b = &mut m.blocks;
         let omega = axis.normalize() * 100.0;
-        b.angular_momentum[0] = Vector3::from_fn(|r, _| b.inertia[0][r] * omega[r]);
-        b.refresh_angular_velocity(0);
+        let spinner = block([0.0, 0.0, 10.0], [0.6, 0.35, 0.15]).spinning(omega);
+        let mut s = Loose::new(&[spinner], false, 1e-3);
+        let b = &s.w().blocks;
         let l0 = b.angular_momentum[0];
-        let mut s = Loose::new(m, 1e-3, false, ContactParams::default());
-        let e0 = s.w.kinetic_energy();
+        assert!(
+            (l0 - Vector3::from_fn(|r, _| b.inertia[0][r] * omega[r])).norm() < 1e-12 * l0.norm()
+        );
+        let e0 = s.w().kinetic_energy();
         let (mut lo, mut hi) = (e0, e0);
         for _ in 0..20_000 {
             s.step();
-            let e = s.w.kinetic_energy();
+            let e = s.w().kinetic_energy();
             lo = lo.min(e);
             hi = hi.max(e);
         }
-        let b = &s.w.blocks;
+        let b = &s.w().blocks;
         let dl = (b.angular_momentum[0] - l0).norm() / l0.norm();
         println!(
             "spin about the {label} axis: energy within [{:+.2e}, {:+.2e}] of the start, |ΔL|/L = {dl:.1e}",
@@ -266,95 +167,67 @@ fn block_spinning_at_100_rad_per_s_keeps_momentum_and_energy() {
 /// energy, and it comes off the edge and to rest on the ground.
 #[test]
 fn near_parallel_edge_edge_contact_stays_stable() {
-    let mut m = Model::default();
     let h = [1.5, 0.15, 0.15];
     let r = 0.15 * 2f64.sqrt();
-    let low = add(&mut m, [0.0, 0.0, r], h, true);
-    orient(
-        &mut m,
-        low,
-        UnitQuaternion::from_euler_angles(std::f64::consts::FRAC_PI_4, 0.0, 0.0),
-    );
-    let up = add(&mut m, [0.0, 0.003, 3.0 * r + 0.05], h, false);
-    orient(
-        &mut m,
-        up,
-        UnitQuaternion::from_euler_angles(std::f64::consts::FRAC_PI_4, 0.0, 1e-3),
-    );
-    let mut s = Loose::new(m, 1e-3, true, ContactParams::default());
+    let quarter = std::f64::consts::FRAC_PI_4;
+    let low = block([0.0, 0.0, r], h)
+        .fixed()
+        .turned(UnitQuaternion::from_euler_angles(quarter, 0.0, 0.0));
+    let upper = block([0.0, 0.003, 3.0 * r + 0.05], h)
+        .turned(UnitQuaternion::from_euler_angles(quarter, 0.0, 1e-3));
+    let up = 1;
+    let mut s = Loose::new(&[low, upper], true, 1e-3);
     let e0 = s.energy();
     for _ in 0..4000 {
         s.step();
-        assert!(s.energy() <= s.ceiling(e0), "energy rose at {}", s.w.time);
-        assert!(lowest(&s.w, up) > -2e-3, "through the ground");
+        assert!(s.energy() <= s.ceiling(e0), "energy rose at {}", s.w().time);
+        assert!(s.lowest(up) > -2e-3, "through the ground");
     }
-    let pen = s.w.contact_totals.max_penetration;
+    let pen = s.w().contact_totals.max_penetration;
     println!(
         "edge on edge: deepest penetration {pen:.2e} m, at rest {:.2e} J, beam at z {:.3}",
-        s.w.kinetic_energy(),
-        s.w.blocks.position[up].z
+        s.w().kinetic_energy(),
+        s.w().blocks.position[up].z
     );
     assert!(pen < 0.01, "penetration {pen}");
     // At rest but for velocity Verlet's ½gΔt offset.
-    assert!(s.w.kinetic_energy() < s.ceiling(0.0), "at rest");
+    assert!(s.w().kinetic_energy() < s.ceiling(0.0), "at rest");
     // Off the fixed beam's edge, lying on the ground beside it.
-    assert!(lowest(&s.w, up) < 0.01, "still on the edge");
+    assert!(s.lowest(up) < 0.01, "still on the edge");
 }
 
 /// A thousand blocks dropped in a loose heap settle to rest: the kinetic
 /// energy dies away, nothing sinks into the ground, no energy is created.
 #[test]
 fn debris_pile_of_1000_blocks_settles_to_rest() {
-    let mut m = Model::default();
-    let mut seed = 11u64;
-    let mut rnd = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
-    // Two layers of 25 × 20 blocks, tilted up to 0.25 rad and turned at random,
-    // 0.6 m apart in plan and 0.45 m in height: none overlap at the start.
-    let (nx, ny, nz) = (25, 20, 2);
-    for k in 0..nz {
-        for j in 0..ny {
-            for i in 0..nx {
-                let c = [
-                    i as f64 * 0.6 + 0.05 * rnd(),
-                    j as f64 * 0.6 + 0.05 * rnd(),
-                    0.25 + k as f64 * 0.45,
-                ];
-                let b = add(&mut m, c, [0.2, 0.15, 0.1], false);
-                let q = UnitQuaternion::from_euler_angles(
-                    (rnd() - 0.5) * 0.5,
-                    (rnd() - 0.5) * 0.5,
-                    rnd() * 3.0,
-                );
-                orient(&mut m, b, q);
-            }
-        }
-    }
-    let mut s = Loose::new(m, 1e-3, true, ContactParams::default());
+    // Two layers of 23 × 22 blocks, tilted up to 0.25 rad (14.3°) and turned
+    // at random, 0.6 m apart in plan and 0.45 m in height, from the scene's
+    // seeded pile generator: none overlap at the start.
+    let pile = "[[cuboids.pile]]\ncount = 1000\nsize_m = [0.4, 0.3, 0.2]\nspacing_m = 0.6\n\
+                layers = 2\nbottom_m = 0.25\nlayer_height_m = 0.45\ntilt_deg = 14.3\n\
+                yaw_deg = 180.0\njitter_m = 0.02\nseed = 11\n";
+    let mut s = Loose::from_text(&loose::scene_text(pile, true, 1e-3, ""));
+    assert_eq!(s.w().blocks.len(), 1000);
     let e0 = s.energy();
     let mut peak_ke: f64 = 0.0;
     let mut steps = 0;
     while steps < 3000 {
         s.step();
         steps += 1;
-        let ke = s.w.kinetic_energy();
+        let ke = s.w().kinetic_energy();
         peak_ke = peak_ke.max(ke);
-        assert!(s.energy() <= s.ceiling(e0), "energy rose at {}", s.w.time);
+        assert!(s.energy() <= s.ceiling(e0), "energy rose at {}", s.w().time);
         if steps > 100 && ke < 1e-3 * peak_ke {
             break;
         }
     }
-    let ke = s.w.kinetic_energy();
-    let sunk = (0..s.w.blocks.len())
-        .map(|i| lowest(&s.w, i))
+    let ke = s.w().kinetic_energy();
+    let sunk = (0..s.w().blocks.len())
+        .map(|i| s.lowest(i))
         .fold(f64::INFINITY, f64::min);
     println!(
         "1000-block pile: rest after {:.2} s, kinetic {ke:.2e} J of peak {peak_ke:.2e} J, lowest point {sunk:.2e} m",
-        s.w.time
+        s.w().time
     );
     assert!(ke <= 1e-3 * peak_ke, "still moving: {ke} of {peak_ke}");
     assert!(sunk > -5e-3, "sank into the ground: {sunk}");
@@ -426,7 +299,7 @@ fn bonded_body_falling_whole_lands_on_the_ground() {
     assert_eq!(summary.separations, 0);
     let w = &sim.world;
     let sunk = (0..w.blocks.len())
-        .map(|i| lowest(w, i))
+        .map(|i| loose::lowest(w, i))
         .fold(f64::MAX, f64::min);
     println!(
         "bonded body dropped 2 m: lowest point {sunk:.4} m, KE {:.2e} J, balance error {:.2e}",

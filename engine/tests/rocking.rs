@@ -10,12 +10,10 @@
 
 use nalgebra::Vector3;
 
-use engine::contact::ContactParams;
-use engine::model::{BlockInfo, Model};
-use engine::pipeline::stages::{contacts::Contacts, gravity::Gravity, integrate};
 use engine::pipeline::{GroundState, Stage, StageError, World};
-use engine::record::MemberKind;
 use engine::scene::G;
+
+mod loose;
 
 /// Horizontal ground acceleration `a` along x from `start` for `length` seconds.
 struct Pulse {
@@ -62,39 +60,23 @@ fn housner_minimum() -> f64 {
 /// Runs the block under a pulse of `a`; returns (asleep before the pulse, the
 /// largest tilt [rad], the tilt at the end).
 fn rock(a: f64) -> (bool, f64, f64) {
-    let mut model = Model::default();
-    let info = BlockInfo {
-        kind: MemberKind::Column,
-        member: 0,
-        storey: 0,
-        grid: [0, 0],
-    };
-    let half = Vector3::from(HALF);
-    let mass = 2500.0 * 8.0 * half.product();
-    model
-        .blocks
-        .push(Vector3::new(0.0, 0.0, half.z), half, mass, false, info);
-    let mut w = World::new(model);
-    w.gravity = Vector3::new(0.0, 0.0, -G);
-    w.dt = 5e-4;
-    w.reference_position = w.blocks.position.clone();
-    let params = ContactParams::default();
-    let mut stages: Vec<Box<dyn Stage>> = vec![
-        Box::new(integrate::Drift),
+    let block = loose::block([0.0, 0.0, HALF[2]], HALF);
+    let mut s = loose::Loose::new(&[block], true, 5e-4);
+    s.sim.world.reference_position = s.sim.world.blocks.position.clone();
+    // The production step with the pulse setting the ground's state before
+    // the force stages (as a ground-motion record does).
+    s.sim.insert_stage(
         Box::new(Pulse {
             a,
             start: PULSE_START,
             length: PULSE_LENGTH,
         }),
-        Box::new(Gravity),
-        Box::new(integrate::Kick),
-        Box::new(Contacts::new(&w, params, 0.0)),
-    ];
+        false,
+    );
     let (mut asleep, mut max_tilt, mut tilt) = (false, 0.0f64, 0.0);
-    while w.time < PULSE_START + PULSE_LENGTH + 3.0 {
-        for s in &mut stages {
-            s.run(&mut w).unwrap();
-        }
+    while s.w().time < PULSE_START + PULSE_LENGTH + 3.0 {
+        s.step();
+        let w = s.w();
         if w.time < PULSE_START {
             asleep = w.contact_totals.asleep == 1;
         }

@@ -4,7 +4,6 @@
 //! Coulomb friction, plus a position correction that adds no energy.
 
 pub mod broad_phase;
-pub mod free_flight;
 pub mod ground;
 mod impulse;
 pub mod narrow_phase;

@@ -2,6 +2,7 @@
 
 pub mod blocks;
 pub mod build;
+pub mod cuboids;
 pub mod frame;
 pub mod interfaces;
 pub mod lattice;
@@ -40,9 +41,18 @@ pub struct Model {
 }
 
 impl Model {
-    /// Generates the model of a scene's frame.
+    /// Generates the model of a scene's frame, then its loose cuboids.
     pub fn from_scene(scene: &Scene) -> Model {
-        frame::generate(scene)
+        let mut model = if scene.frame.storeys.is_empty() {
+            Model::default()
+        } else {
+            frame::generate(scene)
+        };
+        if !scene.cuboids.is_empty() {
+            cuboids::append(&mut model, &scene.cuboids);
+            model.build_adjacency();
+        }
+        model
     }
 
     pub(crate) fn build_adjacency(&mut self) {

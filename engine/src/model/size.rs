@@ -64,7 +64,9 @@ pub fn estimate(scene: &Scene) -> ModelSize {
     let points = nx * ny;
     let (bpc, bpb) = (u64::from(f.blocks_per_column), u64::from(f.blocks_per_beam));
     let h = |s: usize| scene.sections.get(s).map_or(0.0, |s| s.h);
-    let mut blocks = points;
+    // The frame's foundations (none without a frame), and the loose cuboids.
+    let mut blocks = if f.storeys.is_empty() { 0 } else { points };
+    blocks = blocks.saturating_add(scene.cuboids.len() as u64);
     let mut interfaces = 0u64;
     let mut springs = 0u64;
     let mut add = |b: u64, i: u64, section: usize| {

@@ -52,6 +52,8 @@ pub struct World {
     pub removed: Vec<bool>,
     /// Contact figures summed over the run (impacts, losses, sweep-cap hits).
     pub contact_totals: crate::contact::ContactStats,
+    /// Contact figures of the last step alone (islands, sleepers, cap hits).
+    pub contact_step: crate::contact::ContactStats,
     /// Block positions the gravitational potential is measured from (t = 0).
     pub reference_position: Vec<Vector3<f64>>,
     /// Elastic energy the springs held when a `cut` or `remove` took them away
@@ -83,6 +85,7 @@ impl World {
             topology_changed: false,
             removed: vec![false; n],
             contact_totals: Default::default(),
+            contact_step: Default::default(),
             reference_position: Vec::new(),
             released_strain: 0.0,
         }

@@ -15,10 +15,13 @@ pub struct RawScene {
     pub time_step: RawTimeStep,
     #[serde(default)]
     pub settling: RawSettling,
-    pub frame: RawFrame,
+    /// Absent in a scene of loose cuboids only.
+    pub frame: Option<RawFrame>,
     #[serde(default)]
     pub model: RawModel,
+    #[serde(default)]
     pub materials: RawMaterials,
+    #[serde(default)]
     pub sections: BTreeMap<String, RawSection>,
     #[serde(default)]
     pub loads: Vec<RawLoad>,
@@ -27,6 +30,8 @@ pub struct RawScene {
     pub ground_motion: Option<RawGroundMotion>,
     #[serde(default)]
     pub contact: RawContact,
+    #[serde(default)]
+    pub cuboids: super::cuboids::RawCuboids,
 }
 
 #[derive(Deserialize, Debug)]
@@ -158,9 +163,10 @@ impl Default for RawModel {
     }
 }
 
-#[derive(Deserialize, Debug)]
+#[derive(Deserialize, Debug, Default)]
 #[serde(deny_unknown_fields)]
 pub struct RawMaterials {
+    #[serde(default)]
     pub concrete: BTreeMap<String, RawConcrete>,
     #[serde(default)]
     pub steel: BTreeMap<String, RawSteel>,

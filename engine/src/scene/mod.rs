@@ -4,6 +4,7 @@
 //! `validate` turns them into a [`Scene`] and reports every problem with the
 //! file, line and field ([`SceneError`]).
 
+mod cuboids;
 mod error;
 mod file;
 mod kind;
@@ -14,6 +15,7 @@ mod section;
 mod time_checks;
 mod validate;
 
+pub use cuboids::{Cuboid, DEFAULT_DENSITY_KG_M3, MAX_CUBOIDS};
 pub use error::SceneError;
 pub use material::{ConcreteMaterial, SteelMaterial};
 pub use section::{Bar, Section, Stirrups};

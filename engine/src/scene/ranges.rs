@@ -179,7 +179,9 @@ fn effects_and_settling(r: &Ranges, raw: &RawScene) -> R {
 }
 
 fn frame(r: &Ranges, raw: &RawScene) -> R {
-    let f = &raw.frame;
+    let Some(f) = &raw.frame else {
+        return Ok(());
+    };
     let p = |k: &str| keys(&["frame", k]);
     r.at_most(
         f.slab_thickness_mm,

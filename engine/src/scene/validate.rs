@@ -31,6 +31,8 @@ pub struct Scene {
     pub events: Vec<EventSpec>,
     pub ground_motion: Option<GroundMotionSpec>,
     pub contact: ContactSpec,
+    /// Loose cuboids of the `[cuboids]` section, in block order after the frame's.
+    pub cuboids: Vec<super::cuboids::Cuboid>,
     /// Limits on the run's steps and frames, and where the time keys are.
     pub limits: super::time_checks::RunLimits,
 }
@@ -114,7 +116,9 @@ pub struct FrameSpec {
     /// Width of floor carried by a planar frame (bays in one direction only) \[m\].
     pub tributary_width: Option<f64>,
     pub foundation_depth: f64,
-    /// Where the frame is described, for errors found on the generated model.
+    /// Where the frame is described, for errors found on the generated model
+    /// (the `[cuboids]` section in a scene without a frame, whose `storeys`
+    /// are empty).
     pub origin: Origin,
 }
 
@@ -442,8 +446,23 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
 
     let (concrete, steel) = materials(&c, &raw.materials)?;
     let (sections, section_names) = sections(&c, &raw.sections, &concrete, &steel)?;
-    let frame = frame(&c, &raw.frame, &sections, &section_names)?;
-    geometry::check(&c, &frame, &sections)?;
+    let frame = match &raw.frame {
+        Some(f) => {
+            if !c.doc.contains_key("materials") {
+                return Err(c.err(
+                    &[],
+                    "missing field `materials`: a frame needs its materials",
+                ));
+            }
+            let frame = frame(&c, f, &sections, &section_names)?;
+            geometry::check(&c, &frame, &sections)?;
+            frame
+        }
+        None => no_frame(&c, &raw.cuboids)?,
+    };
+    let cuboids = super::cuboids::validate(&raw.cuboids, &|p, reason| c.err(p, reason), &|name| {
+        concrete.iter().find(|m| m.0 == name).map(|m| m.1.density)
+    })?;
 
     let m = &raw.model;
     let placement = match m.spring_placement.as_str() {
@@ -560,7 +579,35 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
         events,
         ground_motion,
         contact,
+        cuboids,
         limits,
+    })
+}
+
+/// The frame of a scene without `[frame]`: no storeys, no bays, so no blocks;
+/// such a scene must have cuboids.
+fn no_frame(c: &Checker, cuboids: &super::cuboids::RawCuboids) -> R<FrameSpec> {
+    if cuboids.block.is_empty() && cuboids.pile.is_empty() {
+        return Err(c.err(
+            &[],
+            "missing field `frame`: a scene needs a `[frame]` or loose `[cuboids]`",
+        ));
+    }
+    Ok(FrameSpec {
+        division: Division::BeamColumnJoint,
+        bays_x: Vec::new(),
+        bays_y: Vec::new(),
+        storeys: Vec::new(),
+        blocks_per_column: 0,
+        blocks_per_beam: 0,
+        column_section: Vec::new(),
+        beam_x_section: Vec::new(),
+        beam_y_section: Vec::new(),
+        slab_thickness: 0.0,
+        floor_extra_mass: 0.0,
+        tributary_width: None,
+        foundation_depth: 0.0,
+        origin: c.origin(&at!["cuboids"]),
     })
 }
 

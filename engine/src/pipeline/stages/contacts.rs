@@ -129,71 +129,7 @@ impl Stage for Contacts {
         w.energies.input_work += stats.boundary_work;
         w.counters.contacts = stats.contacts as u32;
         w.contact_totals.accumulate(&stats);
+        w.contact_step = stats;
         Ok(())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use nalgebra::Vector3;
-
-    use super::*;
-    use crate::model::{BlockInfo, Model};
-    use crate::pipeline::stages::{gravity::Gravity, integrate};
-    use crate::record::MemberKind;
-
-    /// Through the pipeline's own integrator: a loose block dropped flat on the ground
-    /// bounces to e(v)² of its height, and the energy balance closes.
-    #[test]
-    fn block_dropped_in_the_pipeline_bounces_to_e_squared() {
-        let mut model = Model::default();
-        let info = BlockInfo {
-            kind: MemberKind::Beam,
-            member: 0,
-            storey: 0,
-            grid: [0, 0],
-        };
-        let h = 1.0;
-        model.blocks.push(
-            Vector3::new(0.0, 0.0, 0.25 + h),
-            Vector3::new(0.5, 0.5, 0.25),
-            1250.0,
-            false,
-            info,
-        );
-        let mut w = World::new(model);
-        w.gravity = Vector3::new(0.0, 0.0, -crate::scene::G);
-        w.dt = 5e-4;
-        let params = ContactParams::default();
-        let mut stages: Vec<Box<dyn Stage>> = vec![
-            Box::new(integrate::Drift),
-            Box::new(Gravity),
-            Box::new(integrate::Kick),
-            Box::new(Contacts::new(&w, params, 0.0)),
-        ];
-        let e0 = w.kinetic_energy() + w.potential_energy();
-        let (mut bounced, mut peak) = (false, f64::NEG_INFINITY);
-        for _ in 0..4000 {
-            for s in &mut stages {
-                s.run(&mut w).unwrap();
-            }
-            let vz = w.blocks.velocity[0].z;
-            bounced |= vz > 0.0;
-            if bounced {
-                peak = peak.max(w.blocks.position[0].z - 0.25);
-                if vz < 0.0 {
-                    break;
-                }
-            }
-        }
-        let e = params
-            .restitution
-            .coefficient((2.0 * crate::scene::G * h).sqrt());
-        assert!((peak - e * e * h).abs() < 0.02 * e * e * h, "peak {peak}");
-        let e1 = w.kinetic_energy() + w.potential_energy();
-        let lost = w.energies.impact + w.energies.friction;
-        assert!(w.energies.impact > 0.0);
-        assert!((e0 - e1 - lost).abs() < 1e-3 * lost, "{e0} {e1} {lost}");
-        assert!(w.counters.contacts > 0 || w.contact_totals.contacts > 0);
     }
 }
