@@ -127,3 +127,5 @@ pub fn measure(storeys: usize, bays: usize, steps: u64) -> Throughput {
         stages,
     }
 }
+
+pub mod debris;

@@ -15,10 +15,13 @@ pub struct RawScene {
     pub time_step: RawTimeStep,
     #[serde(default)]
     pub settling: RawSettling,
-    pub frame: RawFrame,
+    /// Absent in a scene of loose cuboids only.
+    pub frame: Option<RawFrame>,
     #[serde(default)]
     pub model: RawModel,
+    #[serde(default)]
     pub materials: RawMaterials,
+    #[serde(default)]
     pub sections: BTreeMap<String, RawSection>,
     #[serde(default)]
     pub loads: Vec<RawLoad>,
@@ -32,6 +35,8 @@ pub struct RawScene {
     #[serde(default)]
     pub point_masses: Vec<super::initial::RawPointMass>,
     pub pushover: Option<super::pushover::RawPushover>,
+    #[serde(default)]
+    pub cuboids: super::cuboids::RawCuboids,
 }
 
 #[derive(Deserialize, Debug)]
@@ -165,9 +170,10 @@ impl Default for RawModel {
     }
 }
 
-#[derive(Deserialize, Debug)]
+#[derive(Deserialize, Debug, Default)]
 #[serde(deny_unknown_fields)]
 pub struct RawMaterials {
+    #[serde(default)]
     pub concrete: BTreeMap<String, RawConcrete>,
     #[serde(default)]
     pub steel: BTreeMap<String, RawSteel>,

@@ -4,6 +4,7 @@
 //! `validate` turns them into a [`Scene`] and reports every problem with the
 //! file, line and field ([`SceneError`]).
 
+mod cuboids;
 mod error;
 mod file;
 pub mod initial;
@@ -17,6 +18,7 @@ mod step_rules;
 mod time_checks;
 mod validate;
 
+pub use cuboids::{Cuboid, DEFAULT_DENSITY_KG_M3, MAX_CUBOIDS};
 pub use error::{RecordPlace, SceneError};
 pub use material::{ConcreteMaterial, SteelMaterial};
 pub use section::{Bar, Section, Stirrups};

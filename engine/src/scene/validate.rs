@@ -33,7 +33,7 @@ mod spec;
 
 use checker::{Checker, R, ToSeg, path};
 use contact::contact;
-use frame::frame;
+use frame::{frame, no_frame};
 use ground_motion::ground_motion;
 use materials::{materials, sections, ties_for_buckling};
 use selection::selection;
@@ -67,8 +67,23 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
     if effects.bar_buckling {
         ties_for_buckling(c, &sections, &section_names)?;
     }
-    let frame = frame(c, &raw.frame, &sections, &section_names)?;
-    geometry::check(c, &frame, &sections)?;
+    let frame = match &raw.frame {
+        Some(f) => {
+            if !c.doc.contains_key("materials") {
+                return Err(c.err(
+                    &[],
+                    "missing field `materials`: a frame needs its materials",
+                ));
+            }
+            let frame = frame(c, f, &sections, &section_names)?;
+            geometry::check(c, &frame, &sections)?;
+            frame
+        }
+        None => no_frame(c, &raw.cuboids)?,
+    };
+    let cuboids = super::cuboids::validate(&raw.cuboids, &|p, reason| c.err(p, reason), &|name| {
+        concrete.iter().find(|m| m.0 == name).map(|m| m.1.density)
+    })?;
     let lattice = lattice(c, &raw.model)?;
     let loads = loads(c, &raw.loads)?;
     let events = events(c, &raw.events, end_time)?;
@@ -102,6 +117,7 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
         events,
         ground_motion,
         contact,
+        cuboids,
         limits,
         initial_conditions: initial::initial_conditions(c, &raw.initial_conditions)?,
         point_masses: initial::point_masses(c, &raw.point_masses)?,

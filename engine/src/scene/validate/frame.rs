@@ -140,3 +140,30 @@ pub(super) fn frame(
         origin: c.origin(&at!["frame"]),
     })
 }
+
+/// The frame of a scene without `[frame]`: no storeys, no bays, so no blocks;
+/// such a scene must have cuboids.
+pub(super) fn no_frame(c: &Checker, cuboids: &crate::scene::cuboids::RawCuboids) -> R<FrameSpec> {
+    if cuboids.block.is_empty() && cuboids.pile.is_empty() {
+        return Err(c.err(
+            &[],
+            "missing field `frame`: a scene needs a `[frame]` or loose `[cuboids]`",
+        ));
+    }
+    Ok(FrameSpec {
+        division: Division::BeamColumnJoint,
+        bays_x: Vec::new(),
+        bays_y: Vec::new(),
+        storeys: Vec::new(),
+        blocks_per_column: 0,
+        blocks_per_beam: 0,
+        column_section: Vec::new(),
+        beam_x_section: Vec::new(),
+        beam_y_section: Vec::new(),
+        slab_thickness: 0.0,
+        floor_extra_mass: 0.0,
+        tributary_width: None,
+        foundation_depth: 0.0,
+        origin: c.origin(&at!["cuboids"]),
+    })
+}

@@ -29,6 +29,8 @@ pub struct Scene {
     pub ground_motion: Option<GroundMotionSpec>,
     pub contact: ContactSpec,
     /// Limits on the run's steps and frames, and where the time keys are.
+    /// Loose cuboids of the `[cuboids]` section, in block order after the frame's.
+    pub cuboids: Vec<super::super::cuboids::Cuboid>,
     pub limits: super::super::time_checks::RunLimits,
     pub initial_conditions: Vec<super::super::initial::InitialCondition>,
     pub point_masses: Vec<super::super::initial::PointMass>,
@@ -129,7 +131,9 @@ pub struct FrameSpec {
     /// Width of floor carried by a planar frame (bays in one direction only) \[m\].
     pub tributary_width: Option<f64>,
     pub foundation_depth: f64,
-    /// Where the frame is described, for errors found on the generated model.
+    /// Where the frame is described, for errors found on the generated model
+    /// (the `[cuboids]` section in a scene without a frame, whose `storeys`
+    /// are empty).
     pub origin: Origin,
 }
 
