@@ -1,8 +1,8 @@
 //! The simulation: the world, the ordered stages the scene calls for, the time
 //! loop with settling, output, energy bookkeeping and non-finite checks.
 
-pub mod registry;
 pub mod checkpoint;
+pub mod registry;
 pub mod stage;
 pub mod stages;
 pub mod world;
@@ -526,7 +526,6 @@ impl Simulation {
         }
         summary
     }
-
 
     /// Settling: ramps the static loads in; at the step nearest t = 0 (the last
     /// of settling's whole steps or, had a re-estimate changed the step, within

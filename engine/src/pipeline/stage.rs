@@ -3,8 +3,8 @@
 
 use std::time::{Duration, Instant};
 
-use nalgebra::Vector3;
 use super::checkpoint::CheckpointError;
+use nalgebra::Vector3;
 
 use super::registry::{EffectId, Slot};
 use super::world::World;

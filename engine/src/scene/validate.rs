@@ -20,14 +20,14 @@ mod contact;
 mod frame;
 /// Block sizes the frame's dimensions imply (zero or negative ones refused).
 mod geometry;
+mod ground_motion;
 /// Baseline correction and window of the ground-motion records.
 mod ground_motion_correction;
 /// Initial conditions and point masses.
 mod initial;
+mod materials;
 /// The displacement-controlled pushover.
 mod pushover;
-mod ground_motion;
-mod materials;
 mod selection;
 mod spec;
 

@@ -8,8 +8,8 @@
 
 use crate::contact::solver::SolverState;
 use crate::contact::{ContactParams, ContactSolver, GroundPlane, PairFilter};
-use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::checkpoint::{self, CheckpointError};
+use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::World;
 use crate::scene::ContactSpec;

@@ -4,8 +4,8 @@
 use nalgebra::Vector3;
 
 use super::bonds::cut;
-use crate::pipeline::registry::{Effect, EffectId, Placed, Setup, Slot};
 use crate::pipeline::checkpoint::{self, CheckpointError};
+use crate::pipeline::registry::{Effect, EffectId, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::{Phase, World};
 use crate::scene::EventAction;

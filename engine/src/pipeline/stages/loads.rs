@@ -3,8 +3,8 @@
 
 use nalgebra::Vector3;
 
-use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::checkpoint::{self, CheckpointError};
+use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::World;
 
