@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 
 mod applied_motion;
 pub mod bench;
+mod capacity;
 mod export;
 mod inputs;
 mod inspect;

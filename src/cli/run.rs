@@ -90,6 +90,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     if scene.effects.contacts {
         written.push(&map);
     }
+    let capacity = crate::cli::capacity::paths(&output);
+    if scene.pushover.is_some() {
+        written.extend(capacity.iter().map(|p| p.as_path()));
+    }
     outputs::check(&written, &inputs, map_overwrite)?;
     let max_bytes = (args.max_memory_gb.max(0.0) * (1u64 << 30) as f64) as u64;
     engine::model::size::check(&scene, max_bytes)?;
@@ -238,6 +242,7 @@ pub fn report_with(
     if scene.effects.contacts {
         report_collapse(sim, output, &scene.name, overwrite)?;
     }
+    crate::cli::capacity::report(sim, output, &scene.name, overwrite)?;
     Ok(())
 }
 

@@ -178,8 +178,8 @@ fn storeys_not_ticked_are_not_drawn() {
         ..BlockFilter::default()
     };
     let (img, camera) = render(&mut store, &options(filter));
-    for i in 0..6 {
-        assert_eq!(drawn(&img, &camera, i), BLOCKS[i].1 == 2, "block {i}");
+    for (i, block) in BLOCKS.iter().enumerate() {
+        assert_eq!(drawn(&img, &camera, i), block.1 == 2, "block {i}");
     }
 }
 

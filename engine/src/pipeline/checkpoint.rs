@@ -188,7 +188,7 @@ impl Simulation {
     }
 
     /// Takes back the state of a checkpoint (`state` and `wall` as
-    /// [`Simulation::checkpoint`] made them): the next [`Simulation::run`]
+    /// `Simulation::checkpoint` made them): the next [`Simulation::run`]
     /// continues from it. The simulation must be built from the same scene;
     /// a checkpoint of another model or stage list is refused, and nothing is
     /// changed then.

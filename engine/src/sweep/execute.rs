@@ -19,7 +19,7 @@ use crate::scene::Scene;
 /// How a run ended.
 #[derive(Clone, Debug)]
 pub enum Finished {
-    Done(RunResult),
+    Done(Box<RunResult>),
     /// Stopped by the stop flag: nothing saved, the run is redone on resume.
     Stopped,
 }
@@ -67,7 +67,7 @@ pub fn execute(
     }
     let r = gather(spec, &sim, &summary);
     result::save(spec, &r).map_err(io)?;
-    Ok(Finished::Done(r))
+    Ok(Finished::Done(Box::new(r)))
 }
 
 fn gather(spec: &RunSpec, sim: &Simulation, s: &RunSummary) -> RunResult {

@@ -17,8 +17,8 @@ use super::{RunArgs, duration};
 
 /// What happened to one run.
 enum Outcome {
-    Ran(RunResult),
-    Skipped(RunResult),
+    Ran(Box<RunResult>),
+    Skipped(Box<RunResult>),
     Failed(String),
     Stopped,
 }
@@ -167,7 +167,7 @@ fn work(sweep: &Sweep, task: &Task, stop: &AtomicBool, tx: &crossbeam_channel::S
         };
         if let Some(r) = result::done(&spec) {
             history.push((value, r.collapsed));
-            send(spec.label.clone(), Outcome::Skipped(r));
+            send(spec.label.clone(), Outcome::Skipped(Box::new(r)));
             continue;
         }
         match execute(&spec, &scene, sweep.keep, stop, &mut |_| {}) {
