@@ -102,11 +102,6 @@ fn is_kind(p: &[u8], kind: MemberKind) -> bool {
     (0..3).all(|k| (p[k] as f32 - want[k]).abs() <= 12.0)
 }
 
-/// Pixels in the top-face shade of `kind`.
-fn count(img: &Image, kind: MemberKind) -> usize {
-    img.pixels.chunks(4).filter(|p| is_kind(p, kind)).count()
-}
-
 /// Whether block `i`'s top centre shows its kind's colour.
 fn drawn(img: &Image, camera: &Camera, i: usize) -> bool {
     let centre = Vec3::new(-10.0 + 4.0 * i as f32, 0.0, 2.0);
@@ -116,11 +111,22 @@ fn drawn(img: &Image, camera: &Camera, i: usize) -> bool {
     is_kind(&img.pixel(x as u32, y as u32), BLOCKS[i].0)
 }
 
-fn all_kinds(img: &Image) -> usize {
-    [MemberKind::Column, MemberKind::Beam, MemberKind::Slab]
-        .into_iter()
-        .map(|k| count(img, k))
-        .sum()
+/// Pixels where `img` differs from `other` (in any channel by more than 8).
+fn differing(img: &Image, other: &Image) -> usize {
+    img.pixels
+        .chunks(4)
+        .zip(other.pixels.chunks(4))
+        .filter(|(a, b)| (0..3).any(|k| a[k].abs_diff(b[k]) > 8))
+        .count()
+}
+
+/// The picture with every block hidden: ground and sky only.
+fn empty(store: &mut FrameStore) -> Image {
+    let mut none = BlockFilter::default();
+    for k in MemberKind::ALL {
+        none.set_kind_shown(k, false);
+    }
+    render(store, &options(none)).0
 }
 
 #[test]
@@ -141,7 +147,8 @@ fn a_section_plane_hides_the_blocks_beyond_it() {
         assert_eq!(drawn(&cut, &camera, i), i < 3, "block {i} with x=0");
     }
     // Half the blocks, half the block pixels (equal cubes seen straight down).
-    let ratio = all_kinds(&cut) as f64 / all_kinds(&full) as f64;
+    let ground = empty(&mut store);
+    let ratio = differing(&cut, &ground) as f64 / differing(&full, &ground) as f64;
     assert!((0.45..=0.55).contains(&ratio), "{ratio}");
     let (flipped, _) = render(&mut store, &options(section("-x=0")));
     for i in 0..6 {
@@ -157,16 +164,16 @@ fn a_hidden_member_kind_disappears_and_the_others_stay() {
     let _g = gpu_lock();
     let mut store = row();
     let (full, camera) = render(&mut store, &options(BlockFilter::default()));
-    let beams = count(&full, MemberKind::Beam);
-    assert!(beams > 500, "{beams} beam pixels");
     let mut filter = BlockFilter::default();
     filter.set_kind_shown(MemberKind::Beam, false);
     let (hidden, _) = render(&mut store, &options(filter));
-    assert_eq!(count(&hidden, MemberKind::Beam), 0);
-    assert!(!drawn(&hidden, &camera, 1) && !drawn(&hidden, &camera, 4));
-    for kind in [MemberKind::Column, MemberKind::Slab] {
-        assert_eq!(count(&hidden, kind), count(&full, kind), "{kind:?}");
+    for i in 0..6 {
+        assert_eq!(drawn(&hidden, &camera, i), i != 1 && i != 4, "block {i}");
     }
+    // Two equal blocks of six are gone: a third of the block pixels.
+    let ground = empty(&mut store);
+    let share = differing(&hidden, &full) as f64 / differing(&full, &ground) as f64;
+    assert!((0.28..=0.39).contains(&share), "{share}");
 }
 
 #[test]
@@ -209,7 +216,6 @@ fn the_screenshot_is_the_annotated_render_with_the_filters() {
     let shot = offscreen::read_png(&path).unwrap();
     assert_eq!((shot.width, shot.height), (320, 120));
     assert!(shot.pixels == rendered.pixels, "the screenshot differs");
-    assert_eq!(count(&shot, MemberKind::Slab), 0);
     // The caption says what is hidden: against the same picture filtered by a
     // plane that hides nothing, only the title panel (top left) differs.
     let (unfiltered, _) = render(

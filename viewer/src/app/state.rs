@@ -410,7 +410,12 @@ mod tests {
             assert!(now < last, "the target does not approach");
             last = now;
         }
-        assert!(last < 0.01, "{last} m off after 3 s");
+        // 3 s are five time constants: e⁻⁵ of the offset is left.
+        let want = start.distance(goal) * (-3.0 / crate::follow::TIME_CONSTANT as f32).exp();
+        assert!(
+            (last - want).abs() < 1e-3 * want.max(1.0),
+            "{last} m off after 3 s, want {want}"
+        );
         // Only the target moves: the distance (the zoom) is the user's.
         assert_eq!(s.camera.distance, distance);
         s.toggle_follow();
