@@ -56,36 +56,50 @@ pub struct KeyPoints {
     pub kinetic_ratio: f64,
 }
 
+/// The base shear of `pts` as a centred moving average over `2 half + 1`
+/// samples (fewer at the ends).
+pub fn smoothed(pts: &[CapacityPoint], half: usize) -> Vec<f64> {
+    let n = pts.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(half), (i + half + 1).min(n));
+            pts[a..b].iter().map(|p| p.base_shear).sum::<f64>() / (b - a) as f64
+        })
+        .collect()
+}
+
 impl CapacityCurve {
-    /// Yield, peak and ultimate points; `None` for a curve without a positive peak.
+    /// Yield, peak and ultimate points; `None` for a curve without a positive
+    /// peak. They are read on the base shear smoothed over 2 % of the push
+    /// ([`smoothed`]), so that the scatter of springs cracking one by one and
+    /// of the servo is not taken for the peak or for a drop past it.
     pub fn key_points(&self) -> Option<KeyPoints> {
         let pts = &self.points;
-        let (ip, peak) = pts
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.base_shear.total_cmp(&b.1.base_shear))?;
-        if !(peak.base_shear.is_finite() && peak.base_shear > 0.0) {
+        let shear = smoothed(pts, (pts.len() / 100).max(1));
+        let (ip, &peak_shear) = shear.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1))?;
+        if !(peak_shear.is_finite() && peak_shear > 0.0) {
             return None;
         }
         // The first crossing of 75 % of the peak, interpolated.
-        let level = 0.75 * peak.base_shear;
-        let k = pts[..=ip].iter().position(|p| p.base_shear >= level)?;
+        let level = 0.75 * peak_shear;
+        let k = shear[..=ip].iter().position(|&v| v >= level)?;
         let u75 = if k == 0 {
             pts[0].displacement
         } else {
-            let (a, b) = (pts[k - 1], pts[k]);
-            a.displacement
-                + (b.displacement - a.displacement) * (level - a.base_shear)
-                    / (b.base_shear - a.base_shear)
+            let (a, b) = (pts[k - 1].displacement, pts[k].displacement);
+            a + (b - a) * (level - shear[k - 1]) / (shear[k] - shear[k - 1])
         };
         if !(u75.is_finite() && u75 > 0.0) {
             return None;
         }
         let stiffness = level / u75;
-        let ultimate = pts[ip..]
-            .iter()
-            .find(|p| p.base_shear <= 0.8 * peak.base_shear)
-            .map(|p| p.displacement);
+        let ultimate = (ip..pts.len())
+            .find(|&i| shear[i] <= 0.8 * peak_shear)
+            .map(|i| pts[i].displacement);
+        let peak = CapacityPoint {
+            base_shear: peak_shear,
+            ..pts[ip]
+        };
         let end = pts.last().map_or(0.0, |p| p.displacement.abs());
         let kinetic_ratio = pts
             .iter()
@@ -247,6 +261,27 @@ mod tests {
                 .nth(101)
                 .unwrap()
                 .starts_with("0.050000,0.100000,0.1000")
+        );
+    }
+
+    /// The same curve with ±25 % scatter on every other sample (springs
+    /// cracking one at a time, the servo): the key points are read on the
+    /// smoothed curve, so a single high sample is no peak and a single low one
+    /// no ultimate point.
+    #[test]
+    fn scatter_is_not_taken_for_the_peak_or_a_drop() {
+        let mut noisy = curve();
+        for (k, p) in noisy.points.iter_mut().enumerate() {
+            if k > 0 {
+                p.base_shear *= if k % 2 == 0 { 1.25 } else { 0.75 };
+            }
+        }
+        let k = noisy.key_points().unwrap();
+        assert!((k.peak_shear - 100.0).abs() < 3.0, "{k:?}");
+        assert!((k.yield_displacement - 0.1).abs() < 0.01, "{k:?}");
+        assert!(
+            (k.ultimate_displacement.unwrap() - 0.34).abs() < 0.01,
+            "{k:?}"
         );
     }
 }

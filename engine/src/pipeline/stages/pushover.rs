@@ -1,6 +1,11 @@
 //! Displacement-controlled pushover (`scene::pushover`). After settling, the
-//! control point is driven from its settled place to the target at a constant
-//! rate, reaching it at the end time: a stiff, critically damped servo spring
+//! control point is driven from its settled place to the target, reaching it
+//! at the end time, at a constant rate after a smooth start ([`push_path`]:
+//! the rate rises as half a cosine over the first tenth of the push, so the
+//! frame is not kicked into motion — a rate starting at once would make the
+//! stiff servo accelerate the whole frame within a few steps, a spike of
+//! inertial load at zero drift mistaken for capacity): a stiff, critically
+//! damped servo spring
 //! between the control point and its target sets the size of the lateral
 //! load, and the pattern spreads it over the floors (within a floor, in
 //! proportion to the blocks' masses). Because the load is whatever holds the
@@ -203,6 +208,24 @@ impl Pushover {
     }
 }
 
+/// Share of the push done at `tau`, the share of the push time gone: zero
+/// rate at the start, rising as half a cosine over the first [`RAMP`] of the
+/// time to a constant rate that reaches 1 at `tau = 1`; continuous in value
+/// and rate, so the control point never jumps in velocity.
+pub fn push_path(tau: f64) -> f64 {
+    let tau = tau.clamp(0.0, 1.0);
+    // Constant rate after the ramp, such that the whole path ends at 1.
+    let rate = 1.0 / (1.0 - RAMP / 2.0);
+    if tau < RAMP {
+        rate * (tau / 2.0 - RAMP / (2.0 * PI) * (PI * tau / RAMP).sin())
+    } else {
+        rate * (tau - RAMP / 2.0)
+    }
+}
+
+/// Share of the push time over which the rate rises from zero.
+pub const RAMP: f64 = 0.1;
+
 impl Stage for Pushover {
     fn name(&self) -> &'static str {
         "pushover"
@@ -215,7 +238,7 @@ impl Stage for Pushover {
         let x = self.weighted(w, &self.control, false);
         let start = *self.start.get_or_insert(x);
         let u = x - start;
-        let goal = (w.time / self.end_time).clamp(0.0, 1.0) * self.target;
+        let goal = push_path(w.time / self.end_time) * self.target;
         let omega = 2.0 * PI / (SERVO_STEPS * w.dt);
         let (k, c) = (
             self.servo_mass * omega * omega,
@@ -262,5 +285,34 @@ impl Stage for Pushover {
             });
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod path_tests {
+    use super::{RAMP, push_path};
+
+    /// The path starts at rest, ends at the target, and has no jump in value
+    /// or rate at the end of the ramp; after it the rate is constant.
+    #[test]
+    fn the_push_starts_at_rest_and_ends_on_the_target() {
+        assert_eq!(push_path(0.0), 0.0);
+        assert!((push_path(1.0) - 1.0).abs() < 1e-15);
+        let h = 1e-7;
+        let rate = |t: f64| (push_path(t + h) - push_path(t - h)) / (2.0 * h);
+        assert!(rate(h) < 1e-5, "rate at the start {}", rate(h));
+        let steady = 1.0 / (1.0 - RAMP / 2.0);
+        assert!((rate(RAMP - 2.0 * h) - steady).abs() < 1e-4);
+        assert!((rate(RAMP + 2.0 * h) - steady).abs() < 1e-6);
+        assert!((rate(0.7) - steady).abs() < 1e-6);
+        // Halfway through the ramp the rate is half the steady one.
+        assert!((rate(RAMP / 2.0) - steady / 2.0).abs() < 1e-6);
+        // Monotonic: the push never goes back.
+        let mut last = 0.0;
+        for k in 1..=1000 {
+            let x = push_path(k as f64 / 1000.0);
+            assert!(x > last);
+            last = x;
+        }
     }
 }
