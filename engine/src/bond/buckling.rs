@@ -110,16 +110,8 @@ impl BucklingLaw {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bond::steel::tests::hrb335;
     use crate::record::SpringState;
-
-    fn hrb335() -> SteelMaterial {
-        SteelMaterial {
-            fy: 335e6,
-            es: 200e9,
-            hardening: 0.01,
-            eps_su: 0.10,
-        }
-    }
 
     fn c30() -> ConcreteMaterial {
         ConcreteMaterial {

@@ -79,11 +79,12 @@ impl SteelLaw {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::scene::SteelMaterial;
 
-    fn hrb335() -> SteelMaterial {
+    /// HRB335 bars, shared by the steel laws' tests.
+    pub(crate) fn hrb335() -> SteelMaterial {
         SteelMaterial {
             fy: 335e6,
             es: 200e9,
