@@ -27,10 +27,12 @@ command -v h5dump >/dev/null 2>&1 || need+=(hdf5-tools)
 # the generation of Debian's ParaView 5.11; python3-vtk9 is far lighter than paraview).
 /usr/bin/python3 -c 'import vtkmodules.vtkIOXML' >/dev/null 2>&1 || need+=(python3-vtk9)
 # Off-screen rendering without a GPU: Mesa's software rasterisers (llvmpipe, lavapipe).
-if ! ldconfig -p 2>/dev/null | grep -q libvulkan.so.1; then
+# (`grep >/dev/null`, not `grep -q`: under pipefail, grep -q leaving early can
+# kill ldconfig's 100 kB listing with SIGPIPE and make a present library look missing.)
+if ! ldconfig -p 2>/dev/null | grep libvulkan.so.1 >/dev/null; then
     need+=(libvulkan1 mesa-vulkan-drivers)
 fi
-if ! ldconfig -p 2>/dev/null | grep -q libEGL.so.1; then
+if ! ldconfig -p 2>/dev/null | grep libEGL.so.1 >/dev/null; then
     need+=(libegl1 libgl1-mesa-dri)
 fi
 # Text in the accuracy study's plot (rubble study accuracy).

@@ -46,7 +46,7 @@ fn main() -> std::process::ExitCode {
         Ok(code) => code,
         Err(err) => {
             eprintln!("error: {err:#}");
-            std::process::ExitCode::FAILURE
+            cli::recording_check::exit_status_of(&err)
         }
     };
     // A command that otherwise succeeded reports a stdout it could not write.

@@ -7,6 +7,7 @@
 
 pub mod bench;
 pub mod bond;
+pub mod chart;
 pub mod contact;
 pub mod dynamics;
 pub mod loads;

@@ -28,7 +28,7 @@ pub struct ExportArgs {
 pub const FILES: [&str; 4] = ["histories.csv", "events.csv", "summary.csv", "storeys.csv"];
 
 pub fn run(args: ExportArgs) -> anyhow::Result<ExitCode> {
-    super::inputs::check_recording(&args.file)?;
+    super::recording_check::check(&args.file, super::recording_check::Use::Read)?;
     let rec = Recording::open(&args.file).with_context(|| "cannot export the recording")?;
     if let Some(dir) = &args.csv {
         csv(&rec, dir)?;

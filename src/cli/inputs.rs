@@ -6,7 +6,7 @@
 use std::io::Read as _;
 use std::path::Path;
 
-use anyhow::bail;
+use anyhow::{Context, bail};
 
 /// The first eight bytes of an HDF5 file (without a user block, as rubble
 /// writes them), fixed by the HDF5 format.
@@ -35,4 +35,15 @@ pub fn check_recording(path: &Path) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// Opens the recording at `path` for the viewer (`follow`: one a running
+/// `rubble run` is still writing), once [`super::recording_check::check`] has
+/// read it safely in a child process.
+pub fn open_store(path: &Path, follow: bool) -> anyhow::Result<viewer::store::FrameStore> {
+    use super::recording_check::{Use, check};
+    check(path, if follow { Use::Follow } else { Use::Read })?;
+    let source = engine::record::RecordingSource::open(path, follow)
+        .with_context(|| format!("opening {}", path.display()))?;
+    Ok(viewer::store::FrameStore::new(Box::new(source)))
 }

@@ -9,7 +9,7 @@ use anyhow::Context;
 use engine::record::{EventCause, MemberKind, Recording, RunSummary, SpringKind};
 
 pub fn run(file: &Path) -> anyhow::Result<ExitCode> {
-    super::inputs::check_recording(file)?;
+    super::recording_check::check(file, super::recording_check::Use::Read)?;
     let recording = Recording::open(file).with_context(|| "cannot inspect the recording")?;
     print!("{}", report(&recording)?);
     Ok(ExitCode::SUCCESS)
@@ -85,6 +85,13 @@ fn report(rec: &Recording) -> anyhow::Result<String> {
             "summary          none: the run did not finish (it crashed, was killed, \
              or is still running)"
         )?,
+    }
+    let stages = rec.load_stages()?;
+    if !stages.is_empty() {
+        writeln!(w, "load stages")?;
+        for s in &stages {
+            writeln!(w, "  {s}")?;
+        }
     }
     Ok(out)
 }

@@ -18,6 +18,7 @@ mod outputs;
 mod paraview;
 mod plot;
 mod progress;
+pub mod recording_check;
 mod render;
 pub mod run;
 mod signals;
@@ -64,6 +65,16 @@ pub enum Command {
         #[command(subcommand)]
         what: sweep::SweepCommand,
     },
+    /// Reads a recording through, in the child process of
+    /// `recording_check` (not for users).
+    #[command(name = "__check-recording", hide = true)]
+    CheckRecording {
+        file: PathBuf,
+        #[arg(long)]
+        follow: bool,
+        #[arg(long)]
+        checkpoints: bool,
+    },
 }
 
 pub fn dispatch(cli: Cli) -> anyhow::Result<ExitCode> {
@@ -76,5 +87,10 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::View(args) => view::run(args),
         Command::Render(args) => render::run(args),
         Command::Sweep { what } => sweep::run(what),
+        Command::CheckRecording {
+            file,
+            follow,
+            checkpoints,
+        } => recording_check::run_child(&file, follow, checkpoints),
     }
 }

@@ -6,6 +6,7 @@ use std::path::Path;
 use anyhow::Context;
 use plotters::prelude::*;
 
+use engine::chart::legend;
 use engine::study::{Case, Outcome, Problem, Settings};
 
 /// A registered font, proof that the plot can draw text.
@@ -13,7 +14,7 @@ pub struct Font(());
 
 /// Registers the plots' font, or says how to get one.
 pub fn load_font() -> anyhow::Result<Font> {
-    engine::metrics::map::register_font().map_err(|e| anyhow::anyhow!(e))?;
+    engine::chart::register_font().map_err(|e| anyhow::anyhow!(e))?;
     Ok(Font(()))
 }
 
@@ -121,13 +122,7 @@ pub fn error_against_time(
                 "engine defaults"
             })
             .legend(|(x, y)| Circle::new((x + 10, y), 8, BLACK.stroke_width(2)));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(("sans-serif", 18))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .draw()?;
+        legend(&mut chart, SeriesLabelPosition::UpperRight, 18)?;
         root.present()?;
         Ok(())
     };

@@ -135,9 +135,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
     let Some(file) = args.file else {
         bail!("a recording file is required");
     };
-    super::inputs::check_recording(&file)?;
-    let mut store = viewer::store::open_recording(&file, false)
-        .with_context(|| format!("opening {}", file.display()))?;
+    let mut store = super::inputs::open_store(&file, false)?;
     options.filter = args.show.filter_for(&store)?;
     let overwrite = super::outputs::overwrite(args.force);
     if let Some(every) = args.every {

@@ -177,6 +177,7 @@ fn resume_recorder(
             input.display()
         );
     }
+    super::recording_check::check(file, super::recording_check::Use::Resume)?;
     let (saved, notes) = engine::record::resume::latest_checkpoint(file, &sim.scene_sha256())?;
     for note in notes {
         eprintln!("warning: {}: {note}", file.display());
@@ -349,6 +350,13 @@ pub fn print_summary(sim: &Simulation, s: &RunSummary, output: &Path) {
              [time_step] safety_factor",
             BALANCE_WARNING * 100.0
         );
+    }
+    let stages = sim.load_stages();
+    for s in stages {
+        println!("load stage {s}");
+    }
+    for name in sim.load_stage_names().iter().skip(stages.len()) {
+        println!("load stage {name}: not reached");
     }
     for (name, value) in &s.metrics {
         println!("metric     {name} = {value:.4}");

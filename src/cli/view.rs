@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::Ordering;
 
-use anyhow::{Context, anyhow};
+use anyhow::anyhow;
 use clap::Args;
 use engine::pipeline::Simulation;
 use engine::record::{ChannelSink, FrameSink, SinkError};
@@ -56,9 +56,7 @@ pub fn run(args: ViewArgs) -> anyhow::Result<ExitCode> {
     if file.extension().is_some_and(|e| e == "toml") {
         return live(&file, args.output, &args.show, options);
     }
-    super::inputs::check_recording(&file)?;
-    let store = viewer::store::open_recording(&file, args.follow)
-        .with_context(|| format!("opening {}", file.display()))?;
+    let store = super::inputs::open_store(&file, args.follow)?;
     options.filter = args.show.filter_for(&store)?;
     run_replay(store, options)?;
     Ok(ExitCode::SUCCESS)

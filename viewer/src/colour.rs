@@ -1,7 +1,7 @@
 //! How blocks are coloured: by damage index (the default), worst spring state,
 //! member kind, storey or speed, and the legend that explains each mode.
 
-use engine::record::{BlockState, Frame, MemberKind, ModelRecord};
+use types::{BlockState, Frame, MemberKind, ModelRecord};
 
 /// Linear RGB in 0..1 (the renderer writes to an sRGB target).
 pub type Rgb = [f32; 3];
@@ -403,7 +403,7 @@ mod tests {
 
     #[test]
     fn damage_mode_colours_by_index_and_state_mode_by_worst_spring() {
-        use engine::record::{InterfaceRecord, SpringKind, SpringRecord};
+        use types::{InterfaceRecord, SpringKind, SpringRecord};
         let mut model = crate::store::tests::header(2).model;
         model.interfaces = vec![InterfaceRecord {
             block_a: 0,

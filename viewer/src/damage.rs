@@ -14,7 +14,7 @@
 //! It is computed from what a recording holds (the model's spring areas and the
 //! per-frame spring states), so recordings written before it existed get it too.
 
-use engine::record::{Frame, ModelRecord, SpringState};
+use types::{Frame, ModelRecord, SpringState};
 
 /// Share of a spring's capacity its state has cost it.
 ///
@@ -88,7 +88,7 @@ pub fn block_index(model: &ModelRecord, frame: &Frame) -> Vec<f32> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use engine::record::{BlockRecord, InterfaceRecord, MemberKind, SpringKind, SpringRecord};
+    use types::{BlockRecord, InterfaceRecord, MemberKind, SpringKind, SpringRecord};
 
     fn spring(interface: u32, kind: SpringKind, area: f64) -> SpringRecord {
         SpringRecord {

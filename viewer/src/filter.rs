@@ -5,7 +5,7 @@
 
 use std::collections::BTreeSet;
 
-use engine::record::{BlockRecord, BlockState, MemberKind, ModelRecord};
+use types::{BlockRecord, BlockState, MemberKind, ModelRecord};
 
 use crate::store::Snapshot;
 

@@ -9,8 +9,8 @@
 //! [`TIME_CONSTANT`] of wall-clock time, so the view neither jitters when blocks
 //! join or leave the set nor depends on the frame rate.
 
-use engine::record::{BlockState, ModelRecord};
 use glam::Vec3;
+use types::{BlockState, ModelRecord};
 
 use crate::store::Snapshot;
 

@@ -3,8 +3,8 @@
 
 use std::collections::HashSet;
 
-use engine::record::ModelRecord;
 use glam::Vec3;
+use types::ModelRecord;
 
 use crate::camera::Bounds;
 use crate::colour::{ColourMode, block_colours};

@@ -1,7 +1,7 @@
 //! Synthetic scenes for tests, benchmarks and demos: a frame building of column,
 //! beam and slab blocks, and a collapse of it that needs no engine.
 
-use engine::record::{
+use types::{
     BlockRecord, BlockState, Energies, Frame, MemberKind, MemberRecord, ModelRecord,
     RecordingHeader,
 };

@@ -2,9 +2,18 @@
 
 use std::path::Path;
 
-use engine::record::{FrameSink, Recorder, ResponseSample, RunStatus, RunSummary};
+use engine::record::{
+    FrameSink, Recorder, RecordingError, RecordingSource, ResponseSample, RunStatus, RunSummary,
+};
 use viewer::app::{base_shear_series, drift_series};
-use viewer::store::{StoreError, open_recording};
+use viewer::store::FrameStore;
+
+/// The store over the recording at `path`, as `rubble view` opens it.
+fn open_recording(path: &Path, follow: bool) -> Result<FrameStore, RecordingError> {
+    Ok(FrameStore::new(Box::new(RecordingSource::open(
+        path, follow,
+    )?)))
+}
 
 fn summary(end: f64) -> RunSummary {
     RunSummary {
@@ -80,7 +89,6 @@ fn a_file_that_is_not_a_recording_is_a_clear_error() {
     let path = dir.path().join("notes.h5");
     std::fs::write(&path, "not hdf5 at all").unwrap();
     let err = open_recording(&path, false).err().unwrap();
-    assert!(matches!(err, StoreError::Recording(_)));
     assert!(err.to_string().contains("notes.h5"), "{err}");
     let missing = open_recording(&dir.path().join("missing.h5"), false)
         .err()

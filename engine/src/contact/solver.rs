@@ -22,6 +22,8 @@ use super::params::ContactParams;
 use super::verlet_list::VerletList;
 use crate::model::BlockSet;
 
+mod sleep;
+
 /// Second index of a block–ground pair.
 const GROUND: u32 = u32::MAX;
 
@@ -55,6 +57,10 @@ pub struct ContactStats {
     pub broad_phase_runs: u64,
     /// Blocks asleep after the step.
     pub asleep: usize,
+    /// Kinetic energy taken from blocks as they fall asleep (their last speeds
+    /// below the sleep speed), booked with friction (`Energies::friction`).
+    #[serde(default)]
+    pub sleep_loss: f64,
 }
 
 impl ContactStats {
@@ -72,6 +78,7 @@ impl ContactStats {
         self.max_penetration = self.max_penetration.max(other.max_penetration);
         self.broad_phase_runs += other.broad_phase_runs;
         self.asleep = other.asleep;
+        self.sleep_loss += other.sleep_loss;
     }
 }
 
@@ -154,7 +161,11 @@ pub struct ContactSolver {
     still: Vec<f64>,
     /// Force and torque on each sleeper when it fell asleep.
     sleep_load: Vec<(Vector3<f64>, Vector3<f64>)>,
+    /// Sleeping groups: each sleeper's group label, and the labels' union–find.
+    groups: sleep::Groups,
     island_still: Vec<f64>,
+    /// Blocks to wake with their whole group (scratch).
+    waking: Vec<u32>,
     /// Ground velocity at the last step, to see the ground accelerate.
     ground_velocity: Option<Vector3<f64>>,
 }
@@ -170,6 +181,7 @@ pub struct SolverState {
     asleep: Vec<bool>,
     still: Vec<f64>,
     sleep_load: Vec<(Vector3<f64>, Vector3<f64>)>,
+    groups: sleep::Groups,
     ground_velocity: Option<Vector3<f64>>,
 }
 
@@ -182,6 +194,7 @@ impl ContactSolver {
             asleep: self.asleep.clone(),
             still: self.still.clone(),
             sleep_load: self.sleep_load.clone(),
+            groups: self.groups.clone(),
             ground_velocity: self.ground_velocity,
         }
     }
@@ -193,6 +206,7 @@ impl ContactSolver {
         self.asleep = state.asleep;
         self.still = state.still;
         self.sleep_load = state.sleep_load;
+        self.groups = state.groups;
         self.ground_velocity = state.ground_velocity;
     }
 }
@@ -244,7 +258,6 @@ impl ContactSolver {
         }
         stats.broad_phase_runs = 1;
         let n = blocks.len();
-        let p = self.params;
         let mut clock = std::time::Instant::now();
         let mut lap = |slot: &mut f64| {
             let now = std::time::Instant::now();
@@ -255,15 +268,43 @@ impl ContactSolver {
         self.still.resize(n, 0.0);
         self.sleep_load
             .resize(n, (Vector3::zeros(), Vector3::zeros()));
-        self.wake_disturbed(blocks, filter, dt);
-        self.wake_on_shaking(ground);
+        self.groups.resize(n);
         self.held.clear();
         self.held.extend((0..n).map(|i| filter.has_bonds(i)));
+        self.wake_disturbed(blocks, filter, dt);
+        self.wake_on_shaking(ground);
+        self.wake_groups();
         self.bounds(blocks, filter, dt);
+        lap(&mut self.times.broad);
+        self.detect(blocks, filter, ground, dt);
+        if self.wake_hit(blocks, dt) {
+            // The woken groups' contacts with each other and the ground, left
+            // out while they slept, are found again before the solve.
+            self.wake_groups();
+            self.detect(blocks, filter, ground, dt);
+        }
+        // `detect` books its own phases.
+        lap(&mut 0.0);
+        self.make_islands(blocks);
+        lap(&mut self.times.islands);
+        self.build_constraints(blocks, ground, dt, &mut stats);
+        lap(&mut self.times.build);
+        self.solve(&mut stats);
+        lap(&mut self.times.solve);
+        self.write_back(blocks, &mut stats);
+        self.update_sleep(blocks, dt, &mut stats);
+        self.store_cache();
+        lap(&mut self.times.write_back);
+        stats
+    }
 
-        // Broad phase (through the Verlet list), then block–ground candidates, in one
-        // sorted list. Pairs of blocks that cannot move (asleep or kinematic) are
-        // never candidates.
+    /// Candidate pairs and their contact points: the broad phase (through the
+    /// Verlet list), then block–ground candidates, in one sorted list, and the
+    /// narrow phase over them. Pairs of blocks that cannot move (asleep or
+    /// kinematic) are never candidates.
+    fn detect(&mut self, blocks: &BlockSet, filter: &PairFilter, ground: &GroundPlane, dt: f64) {
+        let start = std::time::Instant::now();
+        let p = self.params;
         let kin = &blocks.kinematic;
         let asleep = &self.asleep;
         let frozen = |i: usize| kin[i] || asleep[i];
@@ -277,27 +318,16 @@ impl ContactSolver {
             &mut self.pairs,
         );
         let ground_reach = ground.height + p.margin + ground.velocity.z.abs() * dt;
-        for i in 0..n {
+        for i in 0..blocks.len() {
             if !frozen(i) && !filter.is_removed(i) && self.aabbs[i].min.z <= ground_reach {
                 self.pairs.push((i as u32, GROUND));
             }
         }
         self.pairs.sort_unstable();
-        lap(&mut self.times.broad);
+        let narrow = std::time::Instant::now();
+        self.times.broad += (narrow - start).as_secs_f64();
         self.narrow_phase(blocks, ground, dt);
-        self.wake_hit(blocks, dt);
-        lap(&mut self.times.narrow);
-        self.make_islands(blocks);
-        lap(&mut self.times.islands);
-        self.build_constraints(blocks, ground, dt, &mut stats);
-        lap(&mut self.times.build);
-        self.solve(&mut stats);
-        lap(&mut self.times.solve);
-        self.write_back(blocks, &mut stats);
-        self.update_sleep(blocks, dt, &mut stats);
-        self.store_cache();
-        lap(&mut self.times.write_back);
-        stats
+        self.times.narrow += narrow.elapsed().as_secs_f64();
     }
 
     /// World AABBs grown by the distance each block can travel in a step.
@@ -569,7 +599,11 @@ impl ContactSolver {
                 None => (zero, ground.velocity, None),
                 Some(b) => {
                     let r = rc.point - blocks.position[b];
-                    if body == STATIC {
+                    if body == STATIC && self.asleep[b] {
+                        // A sleeper's velocity holds only the half-kicks that
+                        // cancel over the next step: it does not drift.
+                        (r, zero, None)
+                    } else if body == STATIC {
                         (r, blocks.point_velocity(b, &rc.point), None)
                     } else {
                         (r, zero, Some(&self.bodies[body as usize]))
@@ -671,138 +705,6 @@ impl ContactSolver {
             }
             blocks.refresh_angular_velocity(i);
         }
-    }
-
-    /// Wakes sleepers that something disturbed: a velocity change (an event), or a
-    /// force or torque other than the one they fell asleep under (a spring, a load)
-    /// large enough to change their speed by a tenth of the sleep speed in a step.
-    /// Undisturbed, a sleeper's velocity here is exactly the half-kick `½Δt F/m`.
-    fn wake_disturbed(&mut self, blocks: &BlockSet, filter: &PairFilter, dt: f64) {
-        if !self.params.sleep {
-            self.asleep.iter_mut().for_each(|a| *a = false);
-            return;
-        }
-        let limit = self.params.sleep_speed;
-        for i in 0..blocks.len() {
-            if !self.asleep[i] {
-                continue;
-            }
-            let kick = blocks.force[i] * (0.5 * dt * blocks.inv_mass[i]);
-            let spin = blocks.angular_velocity[i]
-                - blocks.inv_inertia_world(i) * (blocks.torque[i] * (0.5 * dt));
-            let reach = blocks.half_extents[i].norm();
-            let (f0, t0) = self.sleep_load[i];
-            let df = (blocks.force[i] - f0).norm() * blocks.inv_mass[i] * dt;
-            let dt_spin =
-                (blocks.inv_inertia_world(i) * (blocks.torque[i] - t0)).norm() * reach * dt;
-            if filter.is_removed(i)
-                || (blocks.velocity[i] - kick).norm() > limit
-                || spin.norm() * reach > limit
-                || df.max(dt_spin) > 0.1 * limit
-            {
-                self.asleep[i] = false;
-                self.still[i] = 0.0;
-            }
-        }
-    }
-
-    /// Wakes every sleeper while the ground moves (faster than the sleep speed) or
-    /// its velocity changes by more than a tenth of it in a step, the same
-    /// threshold as a new force: a sleeper is held fixed in space, and a block
-    /// resting on a moving ground (or on blocks that rest on it) does not stay
-    /// put, it is carried, or it slides, rocks and overturns. Still-time counts
-    /// restart, so nothing falls asleep while the ground shakes.
-    fn wake_on_shaking(&mut self, ground: &GroundPlane) {
-        let previous = self.ground_velocity.replace(ground.velocity);
-        if !self.params.sleep {
-            return;
-        }
-        let limit = self.params.sleep_speed;
-        let change = previous.map_or(0.0, |v| (ground.velocity - v).norm());
-        if ground.velocity.norm() > limit || change > 0.1 * limit {
-            self.asleep.iter_mut().for_each(|a| *a = false);
-            self.still.iter_mut().for_each(|s| *s = 0.0);
-        }
-    }
-
-    /// Wakes a sleeper that a moving block approaches faster than five times the
-    /// sleep speed; slower contacts see it as fixed, so debris settling onto a
-    /// sleeping pile does not wake the pile.
-    fn wake_hit(&mut self, blocks: &BlockSet, dt: f64) {
-        let limit = 5.0 * self.params.sleep_speed;
-        for (k, &(i, j)) in self.pairs.iter().enumerate() {
-            let count = self.raw_count[k] as usize;
-            if count == 0 || j == GROUND {
-                continue;
-            }
-            let (i, j) = (i as usize, j as usize);
-            let (sleeper, mover, sign) = match (self.asleep[i], self.asleep[j]) {
-                (true, false) => (i, j, 1.0),
-                (false, true) => (j, i, -1.0),
-                _ => continue,
-            };
-            if blocks.kinematic[mover] {
-                continue;
-            }
-            let v =
-                blocks.velocity[mover] + blocks.force[mover] * (0.5 * dt * blocks.inv_mass[mover]);
-            let w = blocks.angular_velocity[mover];
-            let hit = self.raw[k * MAX_POINTS..k * MAX_POINTS + count]
-                .iter()
-                .any(|c| {
-                    let u = v + w.cross(&(c.point - blocks.position[mover]));
-                    // Normal from body 1 (i) to body 2 (j): the mover approaches when it
-                    // moves against the normal if it is body 2, along it if body 1.
-                    sign * c.normal.dot(&u) < -limit
-                });
-            if hit {
-                self.asleep[sleeper] = false;
-                self.still[sleeper] = 0.0;
-            }
-        }
-    }
-
-    /// Counts how long each block has been still; an island whose blocks have all
-    /// been still for `sleep_time` falls asleep. Sleepers get the velocity that the
-    /// next half-kick cancels, so they do not drift: at rest they stay exactly put.
-    fn update_sleep(&mut self, blocks: &mut BlockSet, dt: f64, stats: &mut ContactStats) {
-        let p = self.params;
-        if p.sleep {
-            let n = blocks.len();
-            for i in 0..n {
-                if !self.asleep[i] && self.body_of_block[i] == STATIC {
-                    self.still[i] = 0.0; // in flight
-                }
-            }
-            let islands = self.island_start.len() - 1;
-            self.island_still.clear();
-            self.island_still.resize(islands, f64::INFINITY);
-            for (k, b) in self.bodies.iter().enumerate() {
-                let i = b.block as usize;
-                let reach = blocks.half_extents[i].norm();
-                let still = b.v.norm() < p.sleep_speed && b.w.norm() * reach < p.sleep_speed;
-                self.still[i] = if still { self.still[i] + dt } else { 0.0 };
-                let isl = self.island_of_body[k] as usize;
-                self.island_still[isl] = self.island_still[isl].min(self.still[i]);
-            }
-            for (k, b) in self.bodies.iter().enumerate() {
-                if self.island_still[self.island_of_body[k] as usize] >= p.sleep_time {
-                    let i = b.block as usize;
-                    self.asleep[i] = true;
-                    self.sleep_load[i] = (blocks.force[i], blocks.torque[i]);
-                }
-            }
-        }
-        let mut count = 0;
-        for i in 0..blocks.len() {
-            if self.asleep[i] {
-                count += 1;
-                blocks.velocity[i] = -blocks.force[i] * (0.5 * dt * blocks.inv_mass[i]);
-                blocks.angular_momentum[i] = -blocks.torque[i] * (0.5 * dt);
-                blocks.refresh_angular_velocity(i);
-            }
-        }
-        stats.asleep = count;
     }
 
     /// Keeps the impulses of resting contacts for the next step's warm start.

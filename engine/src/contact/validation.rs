@@ -1,7 +1,7 @@
 //! Tests of the contact solver on its own, without an integrator: the pair
 //! filter decides which pairs are tested. The known-answer tests of the stage
 //! (drops, slides, stacks, impacts) run the production step on scenes of loose
-//! cuboids: engine/tests/contact.rs.
+//! cuboids: engine/tests/physics/contact.rs.
 
 use nalgebra::Vector3;
 
@@ -58,4 +58,33 @@ fn bonded_pairs_are_not_tested() {
     filter.separate(0, 1);
     let s = solver.step(&mut blocks, &filter, &GroundPlane::at(0.0), 1e-3);
     assert_eq!(s.contacts, 4);
+}
+
+/// A block still tied by springs never sleeps: two bonded blocks lying still
+/// on the ground stay awake while a free one beside them falls asleep after
+/// the sleep time.
+#[test]
+fn bonded_blocks_never_sleep() {
+    let mut blocks = BlockSet::default();
+    add(&mut blocks, [0.0, 0.0, 0.25], [0.5, 0.5, 0.25]);
+    add(&mut blocks, [1.5, 0.0, 0.25], [0.5, 0.5, 0.25]);
+    add(&mut blocks, [5.0, 0.0, 0.25], [0.5, 0.5, 0.25]);
+    let mut filter = PairFilter::new(3);
+    filter.bond(0, 1);
+    filter.activate();
+    let params = ContactParams::default();
+    let mut solver = ContactSolver::new(params);
+    let dt = 1e-3;
+    let mut s = ContactStats::default();
+    for _ in 0..(1.5 * params.sleep_time / dt) as usize {
+        s = solver.step(&mut blocks, &filter, &GroundPlane::at(0.0), dt);
+    }
+    assert_eq!(s.asleep, 1);
+    assert!(solver.is_asleep(2) && !solver.is_asleep(0) && !solver.is_asleep(1));
+    // Once the bond is gone, they sleep too.
+    filter.separate(0, 1);
+    for _ in 0..(1.5 * params.sleep_time / dt) as usize {
+        s = solver.step(&mut blocks, &filter, &GroundPlane::at(0.0), dt);
+    }
+    assert_eq!(s.asleep, 3);
 }

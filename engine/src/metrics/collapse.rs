@@ -107,6 +107,11 @@ impl Tracker {
         Ok(())
     }
 
+    /// Whether a storey or the roof came down at an instant observed so far.
+    pub fn collapsed(&self) -> bool {
+        self.collapse_time().is_some()
+    }
+
     /// First instant a storey or the roof came down.
     fn collapse_time(&self) -> Option<f64> {
         self.storey_failed

@@ -6,38 +6,13 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::DebrisReport;
+use crate::chart::{legend, register_font};
 
 #[derive(Debug, thiserror::Error)]
 #[error("debris map {path}: {message}")]
 pub struct MapError {
     pub path: String,
     pub message: String,
-}
-
-/// Font for plot text; `RUBBLE_FONT` overrides it. `scripts/setup.sh` installs
-/// it (Debian `fonts-dejavu-core`).
-pub const DEFAULT_FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-
-/// Reads and registers the font plots draw their text with (once per process),
-/// or says how to get one.
-pub fn register_font() -> Result<(), String> {
-    static DONE: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
-    DONE.get_or_init(|| {
-        let path = std::env::var("RUBBLE_FONT").unwrap_or_else(|_| DEFAULT_FONT.to_string());
-        let bytes = std::fs::read(&path).map_err(|e| {
-            format!(
-                "plots need a TrueType font and {path} cannot be read ({e}); install \
-                 fonts-dejavu-core (scripts/setup.sh does) or point RUBBLE_FONT at a .ttf file"
-            )
-        })?;
-        // Registered fonts live for the whole process.
-        let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-        plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, bytes)
-            .map_err(|_| {
-                format!("{path} is not a font that can be read (expected TrueType/OpenType)")
-            })
-    })
-    .clone()
 }
 
 /// Heights from 0 to `max` on a white–yellow–red–brown scale.
@@ -126,13 +101,7 @@ pub fn draw(report: &DebrisReport, path: &Path, title: &str) -> Result<(), MapEr
                 Rectangle::new([(x, y - 5), (x + 15, y + 5)], colour(h / max).filled())
             });
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(|e| err(&e))?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight, 14).map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }

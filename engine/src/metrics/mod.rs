@@ -6,7 +6,7 @@
 pub mod collapse;
 pub mod damage;
 pub mod debris;
-pub mod levels;
+pub use types::levels;
 pub mod map;
 pub mod response;
 

@@ -2,6 +2,7 @@
 //! loop with settling, output, energy bookkeeping and non-finite checks.
 
 pub mod checkpoint;
+pub mod load_stages;
 pub mod registry;
 pub mod stage;
 pub mod stages;
@@ -40,16 +41,7 @@ pub const MIN_CRITICAL_STEP: f64 = 1e-7;
 /// free debris and impacts are resolved at this rate at most.
 pub const MAX_STEP: f64 = 1e-3;
 
-/// Progress of a running simulation, for progress bars.
-#[derive(Clone, Copy, Debug)]
-pub struct Progress {
-    pub time: f64,
-    pub end_time: f64,
-    pub start_time: f64,
-    pub steps: u64,
-    pub broken_springs: u32,
-    pub wall_seconds: f64,
-}
+pub use types::Progress;
 
 /// A simulation built from a scene: state plus the stages it calls for.
 pub struct Simulation {
@@ -88,6 +80,10 @@ pub struct Simulation {
     resume: Option<checkpoint::RunState>,
     /// Wall seconds of the run before the checkpoint it was resumed from.
     wall_before: f64,
+    /// The scene's load stages, moved on after every step.
+    sequence: Option<load_stages::Sequence>,
+    /// The load stages the last run went through.
+    stage_records: Vec<crate::record::LoadStageRecord>,
 }
 
 /// What the loop does after reading the live commands.
@@ -119,6 +115,7 @@ impl Simulation {
             motion_sha256: None,
         };
         let stages = registry::build(&mut setup)?;
+        let sequence = load_stages::Sequence::new(scene, &world)?;
         let capacity = setup.capacity.take();
         let scene_sha256 = checkpoint::scene_sha256(&scene.text, setup.motion_sha256.as_ref());
         let fx = &scene.effects;
@@ -152,6 +149,8 @@ impl Simulation {
             scene_sha256,
             resume: None,
             wall_before: 0.0,
+            sequence,
+            stage_records: Vec::new(),
         };
         sim.nominal_dt = sim.choose_step()?;
         sim.world.dt = sim.nominal_dt;
@@ -273,6 +272,9 @@ impl Simulation {
             self.world.settling_damping = s.damping;
         }
         self.output.begin(&mut self.world, self.spring_failure);
+        if let Some(s) = &self.sequence {
+            s.begin(&mut self.world);
+        }
         checkpoint::RunState {
             start_time,
             min_dt: self.nominal_dt,
@@ -308,6 +310,20 @@ impl Simulation {
     /// Whether the step holds a stage of `effect`.
     pub fn has_effect(&self, effect: registry::EffectId) -> bool {
         self.stages.iter().any(|t| t.effect == effect)
+    }
+
+    /// The load stages the last run went through, with their start and end
+    /// times and why each ended; none for a scene without stages.
+    pub fn load_stages(&self) -> &[crate::record::LoadStageRecord] {
+        &self.stage_records
+    }
+
+    /// Names of the scene's load stages, in order.
+    pub fn load_stage_names(&self) -> Vec<String> {
+        self.sequence
+            .as_ref()
+            .map(|s| s.names().map(str::to_owned).collect())
+            .unwrap_or_default()
     }
 
     /// The capacity curve of a pushover so far.
@@ -424,6 +440,9 @@ impl Simulation {
             });
         }
         self.refresh_step();
+        if let Some(s) = &self.sequence {
+            s.advance(&mut self.world, self.tracker.collapsed());
+        }
         Ok(())
     }
 
@@ -447,15 +466,20 @@ impl Simulation {
         // be taken (not in the middle of an output instant).
         let mut resumable = false;
         let mut last_progress = Instant::now();
+        // Time of the last frame, so that a run the load stages end has a
+        // frame at its end.
+        let mut framed = f64::NAN;
         let mut status = loop {
             if !run.main_started && self.settle(start_time) {
                 run.main_started = true;
                 run.schedule = clock::Schedule::new(0.0, self.output_interval);
             }
-            if run.schedule.due(self.world.time, self.world.dt) {
+            let staged_end = self.world.staging.finished && framed != self.world.time;
+            if run.schedule.due(self.world.time, self.world.dt) || staged_end {
                 if let Err(e) = self.output_instant(sinks) {
                     break self.status_after_output(&e);
                 }
+                framed = self.world.time;
                 run.schedule.advance(self.world.time, self.world.dt);
                 run.frames += 1;
                 if let Some(message) = self.output.balance_failure(self.world.time) {
@@ -467,7 +491,10 @@ impl Simulation {
                     break RunStatus::RecordingFailed { message };
                 }
             }
-            if run.main_started && clock::reached(self.world.time, self.end_time, self.world.dt) {
+            if run.main_started
+                && (clock::reached(self.world.time, self.end_time, self.world.dt)
+                    || self.world.staging.finished)
+            {
                 resumable = true;
                 break RunStatus::Completed;
             }
@@ -516,6 +543,12 @@ impl Simulation {
                 .filter(|_| self.has_contacts())
                 .map(|d| d.grid()),
         };
+        if let Err(e) = self.send_load_stages(&summary.status, sinks)
+            && !matches!(e, SinkError::Disconnected)
+            && summary.status == RunStatus::Completed
+        {
+            summary.status = recording_failed(&e);
+        }
         // Events of the last steps; a run that ended well but could not write
         // them failed to record (a live window closed at the end is no failure).
         if let Err(e) = self.output.flush_events(&mut self.world, sinks)
@@ -525,6 +558,27 @@ impl Simulation {
             summary.status = recording_failed(&e);
         }
         summary
+    }
+
+    /// Hands the sinks the load stages the run went through (the one on
+    /// when the run stopped ends for that reason).
+    fn send_load_stages(
+        &mut self,
+        status: &RunStatus,
+        sinks: &mut [Box<dyn FrameSink>],
+    ) -> Result<(), SinkError> {
+        let Some(seq) = &self.sequence else {
+            return Ok(());
+        };
+        let reason = match status {
+            RunStatus::Completed => crate::record::EndReason::EndTime,
+            _ => crate::record::EndReason::Stopped,
+        };
+        self.stage_records = seq.records(&self.world, reason);
+        for s in sinks.iter_mut() {
+            s.load_stages(&self.stage_records)?;
+        }
+        Ok(())
     }
 
     /// Settling: ramps the static loads in; at the step nearest t = 0 (the last
@@ -604,6 +658,10 @@ impl Simulation {
         }
         self.collapse = Some(collapse);
         metrics.extend(self.capacity().map(|c| c.metrics()).unwrap_or_default());
+        if self.has_contacts() {
+            let asleep = self.world.contact_step.asleep as f64;
+            metrics.push(("contact_blocks_asleep".into(), asleep));
+        }
         metrics
     }
 

@@ -46,9 +46,11 @@ pub struct World {
     pub phase: Phase,
     /// Gravitational acceleration at full scale [m/s²].
     pub gravity: Vector3<f64>,
-    /// Ramp factor (0..1) on gravity and point loads while settling.
+    /// Ramp factor (0..1) on gravity and point loads while settling (the
+    /// load stages' factors are in `staging`).
     pub load_scale: f64,
-    /// Extra mass-proportional damping while settling [1/s].
+    /// Extra mass-proportional damping while settling, or during a load
+    /// stage that asks for it [1/s].
     pub settling_damping: f64,
     pub ground: GroundState,
     pub energies: Energies,
@@ -70,6 +72,9 @@ pub struct World {
     /// Elastic energy the springs held when a `cut` or `remove` took them away
     /// \[J\], cumulative: released from the balance (`pipeline::balance`).
     pub released_strain: f64,
+    /// Where the load stages stand (`pipeline::load_stages`).
+    #[serde(default)]
+    pub staging: super::load_stages::Staging,
 }
 
 impl World {
@@ -99,6 +104,7 @@ impl World {
             contact_step: Default::default(),
             reference_position: Vec::new(),
             released_strain: 0.0,
+            staging: Default::default(),
         }
     }
 

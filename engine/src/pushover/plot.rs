@@ -7,7 +7,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::CapacityCurve;
-use crate::metrics::map::register_font;
+use crate::chart::{legend, register_font};
 
 #[derive(Debug, thiserror::Error)]
 #[error("capacity plot {path}: {message}")]
@@ -83,13 +83,7 @@ pub fn draw(curve: &CapacityCurve, path: &Path, title: &str) -> Result<(), PlotE
                 .legend(move |(x, y)| Circle::new((x + 10, y), 5, colour.filled()));
         }
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::LowerRight)
-        .draw()
-        .map_err(|e| err(&e))?;
+    legend(&mut chart, SeriesLabelPosition::LowerRight, 14).map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }

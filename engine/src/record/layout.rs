@@ -149,6 +149,7 @@ pub struct GrowingDatasets {
     pub balance_error: Dataset,
     pub response: super::response::ResponseDatasets,
     pub checkpoint: super::checkpoint::CheckpointDatasets,
+    pub load_stages: super::load_stages::LoadStageDatasets,
 }
 
 /// Handles of the summary datasets: empty until the run finishes, one row after
@@ -283,6 +284,7 @@ pub fn create_layout(file: &File, header: &RecordingHeader) -> hdf5::Result<Grow
     let storeys = crate::metrics::Levels::of_model(&header.model).storey_heights();
     let response = super::response::create(file, &storeys)?;
     let checkpoint = super::checkpoint::create(file)?;
+    let load_stages = super::load_stages::create(file)?;
     Ok(GrowingDatasets {
         time,
         positions,
@@ -301,6 +303,7 @@ pub fn create_layout(file: &File, header: &RecordingHeader) -> hdf5::Result<Grow
         balance_error,
         response,
         checkpoint,
+        load_stages,
     })
 }
 

@@ -323,6 +323,12 @@ impl Recording {
         super::response::read(&self.file, &self.times).map_err(|e| self.hdf5(e))
     }
 
+    /// The load stages the run went through (`record::load_stages`); none
+    /// for a scene without stages or a run that has not ended.
+    pub fn load_stages(&self) -> Result<Vec<super::LoadStageRecord>> {
+        super::load_stages::read(&self.file).map_err(|what| self.malformed(what))
+    }
+
     /// Energies of every frame, in frame order (for plots).
     pub fn energies_all(&self) -> Result<Vec<Energies>> {
         let count = self.frame_count();

@@ -29,18 +29,16 @@ pub trait FrameSink: Send {
     fn checkpoint(&mut self, _checkpoint: &Checkpoint) -> Result<(), SinkError> {
         Ok(())
     }
+    /// The load stages the run went through, once, as the run ends (sinks
+    /// that keep none ignore them).
+    fn load_stages(&mut self, _stages: &[super::LoadStageRecord]) -> Result<(), SinkError> {
+        Ok(())
+    }
     /// Flushes and closes; the summary is written last.
     fn finish(self: Box<Self>, summary: &RunSummary) -> Result<(), SinkError>;
 }
 
-/// Message of the live stream from an engine thread to the viewer.
-#[derive(Clone, Debug)]
-pub enum LiveMessage {
-    Header(Box<RecordingHeader>),
-    Frame(Box<Frame>),
-    Events(Vec<Event>),
-    Finished(Box<RunSummary>),
-}
+pub use types::LiveMessage;
 
 /// Streams frames in-process to a viewer through a channel.
 pub struct ChannelSink {

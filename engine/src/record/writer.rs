@@ -41,6 +41,7 @@ enum Command {
     Checkpoint(Box<Checkpoint>),
     /// Commit, then answer.
     Sync(Sender<()>),
+    LoadStages(Vec<super::LoadStageRecord>),
     Finish(Box<RunSummary>),
 }
 
@@ -250,6 +251,10 @@ impl FrameSink for Recorder {
         self.send(Command::Checkpoint(Box::new(checkpoint.clone())))
     }
 
+    fn load_stages(&mut self, stages: &[super::LoadStageRecord]) -> Result<(), SinkError> {
+        self.send(Command::LoadStages(stages.to_vec()))
+    }
+
     fn finish(mut self: Box<Self>, summary: &RunSummary) -> Result<(), SinkError> {
         self.send(Command::Finish(Box::new(summary.clone())))?;
         self.join_writer()?;
@@ -380,6 +385,7 @@ impl FileWriter {
                     Command::Sync(done) => self.commit().map(|()| {
                         let _ = done.send(());
                     }),
+                    Command::LoadStages(stages) => self.sets.load_stages.write(&stages),
                     Command::Finish(summary) => {
                         self.commit().map_err(|e| self.error(e))?;
                         return self.write_summary(&summary);

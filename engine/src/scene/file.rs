@@ -36,6 +36,8 @@ pub struct RawScene {
     pub point_masses: Vec<super::initial::RawPointMass>,
     pub pushover: Option<super::pushover::RawPushover>,
     #[serde(default)]
+    pub stages: Vec<super::load_stages::RawLoadStage>,
+    #[serde(default)]
     pub cuboids: super::cuboids::RawCuboids,
 }
 
@@ -263,6 +265,8 @@ pub struct RawSelect {
 #[derive(Deserialize, Debug)]
 #[serde(deny_unknown_fields)]
 pub struct RawLoad {
+    /// The name a load stage applies it by.
+    pub name: Option<String>,
     pub select: RawSelect,
     pub force_kn: [f64; 3],
 }
@@ -270,6 +274,8 @@ pub struct RawLoad {
 #[derive(Deserialize, Debug)]
 #[serde(deny_unknown_fields)]
 pub struct RawEvent {
+    /// The name a load stage lists it by.
+    pub name: Option<String>,
     pub at_s: f64,
     pub select: RawSelect,
     pub action: String,
@@ -330,6 +336,9 @@ pub struct RawContact {
     pub e_max: f64,
     pub friction: f64,
     pub max_iterations: u32,
+    pub sleep: bool,
+    pub sleep_speed_m_s: f64,
+    pub sleep_time_s: f64,
 }
 
 impl Default for RawContact {
@@ -346,6 +355,7 @@ impl Default for RawContact {
         else {
             unreachable!("the default restitution law is the concrete one")
         };
+        let sleep = crate::contact::ContactParams::default();
         RawContact {
             restitution: "concrete".into(),
             e: e_ref,
@@ -356,6 +366,9 @@ impl Default for RawContact {
             e_max,
             friction: 0.6,
             max_iterations: 50,
+            sleep: sleep.sleep,
+            sleep_speed_m_s: sleep.sleep_speed,
+            sleep_time_s: sleep.sleep_time,
         }
     }
 }

@@ -9,6 +9,7 @@ mod error;
 mod file;
 pub mod initial;
 mod kind;
+pub mod load_stages;
 pub(crate) mod locate;
 mod material;
 pub mod pushover;

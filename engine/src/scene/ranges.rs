@@ -54,6 +54,10 @@ pub const MAX_V_REF_M_S: f64 = 1000.0;
 pub const MAX_RESTITUTION_EXPONENT: f64 = 10.0;
 /// Most sweeps of the successive-impact loop.
 pub const MAX_CONTACT_ITERATIONS: u32 = 100_000;
+/// Largest sleep speed [m/s] (a block this fast is not at rest).
+pub const MAX_SLEEP_SPEED_M_S: f64 = 1.0;
+/// Longest sleep time [s].
+pub const MAX_SLEEP_TIME_S: f64 = 1e4;
 
 struct Ranges<'a> {
     err: ErrAt<'a>,
@@ -335,7 +339,14 @@ fn contact(r: &Ranges, raw: &RawScene) -> R {
         MAX_CONTACT_ITERATIONS,
         "iterations",
         &p("max_iterations"),
-    )
+    )?;
+    r.at_most(
+        c.sleep_speed_m_s,
+        MAX_SLEEP_SPEED_M_S,
+        "m/s",
+        &p("sleep_speed_m_s"),
+    )?;
+    r.at_most(c.sleep_time_s, MAX_SLEEP_TIME_S, "s", &p("sleep_time_s"))
 }
 
 #[cfg(test)]

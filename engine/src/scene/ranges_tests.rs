@@ -201,6 +201,8 @@ fn contact_law_numbers_are_bounded() {
         ("v_ref_m_s", "1e9"),
         ("exponent", "1e9"),
         ("max_iterations", "4294967295"),
+        ("sleep_speed_m_s", "5.0"),
+        ("sleep_time_s", "1e6"),
     ] {
         let (text, line) = appended(&format!("[contact]\n{k} = {v}\n"));
         let e = err(&text);
@@ -219,4 +221,33 @@ fn bundled_scenes_are_within_range() {
             super::super::load(&path).unwrap_or_else(|e| panic!("{e}"));
         }
     }
+}
+
+/// The sleep rule's speed must be positive and its time not negative; valid
+/// values reach the contact stage's parameters.
+#[test]
+fn sleep_settings_are_checked_and_taken() {
+    for (k, v) in [
+        ("sleep_speed_m_s", "0.0"),
+        ("sleep_speed_m_s", "-0.1"),
+        ("sleep_time_s", "-1.0"),
+    ] {
+        let (text, line) = appended(&format!("[contact]\n{k} = {v}\n"));
+        let e = err(&text);
+        assert_eq!(
+            (e.field.clone(), e.line),
+            (format!("contact.{k}"), line + 1)
+        );
+    }
+    let (text, _) =
+        appended("[contact]\nsleep = false\nsleep_speed_m_s = 0.05\nsleep_time_s = 0.5\n");
+    let scene = parse(&text, "good.toml").unwrap();
+    let p = crate::pipeline::stages::contacts::params(&scene.contact);
+    assert_eq!((p.sleep, p.sleep_speed, p.sleep_time), (false, 0.05, 0.5));
+    let p = crate::pipeline::stages::contacts::params(&parse(GOOD, "good.toml").unwrap().contact);
+    let d = crate::contact::ContactParams::default();
+    assert_eq!(
+        (p.sleep, p.sleep_speed, p.sleep_time),
+        (d.sleep, d.sleep_speed, d.sleep_time)
+    );
 }

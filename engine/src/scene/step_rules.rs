@@ -19,9 +19,12 @@ impl Scene {
 
     /// The settling phase the run has: the scene's `[settling]` when there is a
     /// static load to settle under (gravity or point loads); a scene without
-    /// one starts at rest at t = 0 whatever its `[settling]` says.
+    /// one starts at rest at t = 0 whatever its `[settling]` says, and so
+    /// does a scene with load stages (its stages settle it).
     pub fn settling_phase(&self) -> Option<Settling> {
-        if self.effects.gravity || !self.loads.is_empty() {
+        if !self.stages.is_empty() {
+            None
+        } else if self.effects.gravity || !self.loads.is_empty() {
             self.settling
         } else {
             None

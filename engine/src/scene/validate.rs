@@ -25,6 +25,8 @@ mod ground_motion;
 mod ground_motion_correction;
 /// Initial conditions and point masses.
 mod initial;
+/// The load stages.
+mod load_stages;
 mod materials;
 /// The displacement-controlled pushover.
 mod pushover;
@@ -86,7 +88,11 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
     })?;
     let lattice = lattice(c, &raw.model)?;
     let loads = loads(c, &raw.loads)?;
-    let events = events(c, &raw.events, end_time)?;
+    let mut events = events(c, &raw.events, end_time)?;
+    let (stages, event_stage) = load_stages::check(c, &raw, effects.gravity)?;
+    for (e, stage) in events.iter_mut().zip(event_stage) {
+        e.stage = stage;
+    }
     let ground_motion = match &raw.ground_motion {
         None => None,
         Some(g) => Some(ground_motion(c, g)?),
@@ -122,6 +128,7 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
         initial_conditions: initial::initial_conditions(c, &raw.initial_conditions)?,
         point_masses: initial::point_masses(c, &raw.point_masses)?,
         pushover,
+        stages,
     })
 }
 
@@ -335,6 +342,7 @@ fn events(c: &Checker, raw: &[RawEvent], end_time: f64) -> R<Vec<EventSpec>> {
         };
         events.push(EventSpec {
             time,
+            stage: None,
             select,
             action,
         });

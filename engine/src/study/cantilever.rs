@@ -13,12 +13,22 @@ const NAME: &str = "cantilever";
 pub const LENGTH: f64 = 4.0;
 pub const LOAD: f64 = 20e3;
 
-fn scene(s: &Settings, extra: &str, damping: &str) -> String {
+/// The cantilever's scene: `blocks` blocks, linear springs, no gravity, run
+/// to `end_s`; `damping` is an `[effects]` line (or empty), `settling` adds the
+/// second of heavily damped settling a static load is ramped in, and `extra`
+/// is appended (loads, events, model tables). The study and the engine's
+/// reference tests build the same column from here.
+pub fn scene_text(blocks: u32, end_s: f64, damping: &str, settling: bool, extra: &str) -> String {
+    let settling = if settling {
+        "[settling]\nduration_s = 1.0\nramp_s = 0.3\ndamping_per_s = 60.0\n"
+    } else {
+        ""
+    };
     format!(
         r#"
 [scene]
 name = "cantilever"
-end_time_s = {end}
+end_time_s = {end_s}
 output_interval_s = 0.01
 
 [effects]
@@ -26,60 +36,84 @@ gravity = false
 spring_failure = false
 {damping}
 
-[settling]
-duration_s = 1.0
-ramp_s = 0.3
-damping_per_s = 60.0
-
+{settling}
 [frame]
 division = "beam-column-joint"
 storeys_m = [{LENGTH}]
-blocks_per_column = {n}
+blocks_per_column = {blocks}
 column_section = "column"
 
-{tables}
 {extra}
 {MATERIALS}
-"#,
-        end = if damping.is_empty() { 0.3 } else { 0.02 },
-        n = s.blocks_per_member,
-        tables = s.tables()
+"#
     )
 }
 
-/// Section properties as modelled: gross concrete plus bars.
-struct Props {
-    ei: f64,
-    ga: f64,
-    mass_per_length: f64,
+fn scene(s: &Settings, extra: &str, damping: &str) -> String {
+    let end = if damping.is_empty() { 0.3 } else { 0.02 };
+    let extra = format!("{}\n{extra}", s.tables());
+    scene_text(s.blocks_per_member, end, damping, true, &extra)
 }
 
-fn props() -> Props {
+/// `[[events]]` giving the column's `blocks` blocks (above the foundation,
+/// block 0) initial velocities in the first mode's shape, 0.05 m/s at the tip.
+pub fn first_mode_kick(blocks: u32) -> String {
+    let n = blocks as usize;
+    let l = LENGTH / n as f64;
+    let mut extra = String::new();
+    for k in 0..n {
+        let z = l * (k as f64 + 0.5);
+        let phi = 1.0 - (PI * z / (2.0 * LENGTH)).cos();
+        extra.push_str(&format!(
+            "[[events]]\nat_s = 0.0\naction = \"impulse\"\nvelocity_m_s = [{:.6}, 0, 0]\nselect = {{ blocks = [{}] }}\n",
+            0.05 * phi,
+            k + 1
+        ));
+    }
+    extra
+}
+
+/// Section properties as modelled: gross concrete plus bars.
+pub struct Section {
+    /// Bending stiffness \[N m²\].
+    pub ei: f64,
+    /// Shear stiffness \[N\].
+    pub ga: f64,
+    /// \[kg/m\].
+    pub mass_per_length: f64,
+}
+
+/// The 500 × 500 column with 8 bars of 22 mm.
+pub fn section() -> Section {
     let (b, h) = (0.5f64, 0.5f64);
     let (ec, es) = (30e9, 200e9);
     let (gc, gs) = (ec / 2.4, es / 2.6);
     let a_bar = PI * 0.011f64.powi(2);
     // 8 bars at 30 + 8 + 11 mm from the faces: 3 per face.
     let e = 0.25 - 0.049;
-    Props {
+    Section {
         ei: ec * b * h.powi(3) / 12.0 + es * a_bar * 6.0 * e * e,
         ga: 5.0 / 6.0 * gc * b * h + gs * 8.0 * a_bar,
         mass_per_length: 2500.0 * b * h,
     }
 }
 
+/// Beam theory with shear: the deflection under [`LOAD`] at a lever arm `arm` \[m\].
+pub fn deflection_at(arm: f64) -> f64 {
+    let p = section();
+    LOAD * arm.powi(3) / (3.0 * p.ei) + LOAD * arm / p.ga
+}
+
 /// Beam-theory deflection at the load point. The load acts at the centre of the
 /// top block, which is rigid above the last interface: the elastic length is
 /// `L − l/2` for blocks of length `l`.
 pub fn expected_deflection(blocks: u32) -> f64 {
-    let p = props();
-    let a = LENGTH - LENGTH / blocks as f64 / 2.0;
-    LOAD * a.powi(3) / (3.0 * p.ei) + LOAD * a / p.ga
+    deflection_at(LENGTH - LENGTH / blocks as f64 / 2.0)
 }
 
 /// First period of the uniform Timoshenko cantilever, Dunkerley's estimate \[s\].
 pub fn expected_period() -> f64 {
-    let p = props();
+    let p = section();
     let beta = 1.875_104_07_f64;
     let w_bend = beta * beta * (p.ei / (p.mass_per_length * LENGTH.powi(4))).sqrt();
     let w_shear = PI / (2.0 * LENGTH) * (p.ga / p.mass_per_length).sqrt();
@@ -112,17 +146,7 @@ pub fn deflection(s: &Settings) -> Result<(f64, f64, u64), StudyError> {
 /// (expected, measured) in ms, and the steps.
 pub fn period(s: &Settings) -> Result<(f64, f64, u64), StudyError> {
     let n = s.blocks_per_member as usize;
-    let l = LENGTH / n as f64;
-    let mut extra = String::new();
-    for k in 0..n {
-        let z = l * (k as f64 + 0.5);
-        let phi = 1.0 - (PI * z / (2.0 * LENGTH)).cos();
-        extra.push_str(&format!(
-            "[[events]]\nat_s = 0.0\naction = \"impulse\"\nvelocity_m_s = [{:.6}, 0, 0]\nselect = {{ blocks = [{}] }}\n",
-            0.05 * phi,
-            k + 1
-        ));
-    }
+    let extra = first_mode_kick(s.blocks_per_member);
     let mut sim = build(NAME, &scene(s, &extra, ""))?;
     let top = n;
     let x0 = sim.header().model.initial_positions[top][0];

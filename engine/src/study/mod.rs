@@ -238,9 +238,11 @@ pub enum StudyError {
     },
 }
 
-/// Materials and sections of the reference problems: C30 concrete, HRB335 bars,
-/// a 500 × 500 mm column with 8 bars of 22 mm and a 250 × 600 mm beam (docs/ARCHITECTURE.md, "The reference problems").
-pub const MATERIALS: &str = r#"
+/// The reference problems' C30 concrete table (a macro, so that the scene
+/// texts below can be assembled from it at compile time).
+macro_rules! c30 {
+    () => {
+        r#"
 [materials.concrete.C30]
 fc_mpa = 20.1
 ft_mpa = 2.01
@@ -248,11 +250,35 @@ ec_mpa = 30000
 eps_co = 0.002
 eps_cu = 0.0033
 density_kg_m3 = 2500
+"#
+    };
+}
 
+/// C30 concrete and HRB335 bars, as `c30!`.
+macro_rules! c30_hrb335 {
+    () => {
+        concat!(
+            c30!(),
+            r#"
 [materials.steel.HRB335]
 fy_mpa = 335
 es_mpa = 200000
+"#
+        )
+    };
+}
 
+/// C30 concrete and HRB335 bars, the materials of the reference problems.
+pub const C30_HRB335: &str = c30_hrb335!();
+
+/// The C30 concrete table alone, for tests with a steel of their own.
+pub const C30: &str = c30!();
+
+/// Materials and sections of the reference problems: C30 concrete, HRB335 bars,
+/// a 500 × 500 mm column with 8 bars of 22 mm and a 250 × 600 mm beam (docs/ARCHITECTURE.md, "The reference problems").
+pub const MATERIALS: &str = concat!(
+    c30_hrb335!(),
+    r#"
 [sections.column]
 b_mm = 500
 h_mm = 500
@@ -270,7 +296,8 @@ concrete = "C30"
 steel = "HRB335"
 bars = { layout = "top-bottom", top = 3, bottom = 3, diameter_mm = 20 }
 stirrups = { diameter_mm = 8, legs = 2, spacing_mm = 150 }
-"#;
+"#
+);
 
 /// Builds the simulation of scene `text`.
 fn build(problem: &'static str, text: &str) -> Result<Simulation, StudyError> {

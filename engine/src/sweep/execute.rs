@@ -77,7 +77,7 @@ fn gather(spec: &RunSpec, sim: &Simulation, s: &RunSummary) -> RunResult {
         if h > 0.0 { h } else { g.pga_g[2] }
     });
     let c = sim.collapse();
-    RunResult {
+    let mut r = RunResult {
         label: spec.label.clone(),
         record: spec.record.clone(),
         level_kind,
@@ -85,6 +85,8 @@ fn gather(spec: &RunSpec, sim: &Simulation, s: &RunSummary) -> RunResult {
         values: spec.values.clone(),
         pga_g,
         collapsed: c.is_some_and(|c| c.collapsed),
+        simulated_collapse: None,
+        collapse_by: None,
         collapse_time_s: c.and_then(|c| c.collapse_time),
         peak_drift: c.map(|c| c.peaks.drift.clone()).unwrap_or_default(),
         debris_reach_m: sim.debris().map(|d| d.max_throw),
@@ -93,7 +95,9 @@ fn gather(spec: &RunSpec, sim: &Simulation, s: &RunSummary) -> RunResult {
         steps: s.steps,
         simulated_s: s.end_time,
         wall_s: s.wall_seconds,
-    }
+    };
+    r.classify(spec.collapse_drift);
+    r
 }
 
 /// The response histories as CSV: one row per output frame of the main

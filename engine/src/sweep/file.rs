@@ -31,6 +31,10 @@ pub struct RawMeta {
     /// `"summary"` (metrics and histories) or `"recording"` (an HDF5 recording per run).
     #[serde(default)]
     pub keep: Option<String>,
+    /// Peak storey drift ratio at which a run counts as a collapse although
+    /// the frame had not come down by its end; 0 turns the criterion off.
+    #[serde(default)]
+    pub collapse_drift: Option<f64>,
 }
 
 #[derive(Deserialize, Debug)]

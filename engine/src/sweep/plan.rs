@@ -70,6 +70,8 @@ pub struct RunSpec {
     pub dir: PathBuf,
     /// Its scene text.
     pub text: String,
+    /// The sweep's sidesway collapse drift ([`super::Sweep::collapse_drift`]).
+    pub collapse_drift: Option<f64>,
 }
 
 /// The cost of a task, estimated before it runs.
@@ -173,6 +175,7 @@ impl Sweep {
             label,
             dir,
             text,
+            collapse_drift: self.collapse_drift,
         };
         Ok((spec, scene))
     }

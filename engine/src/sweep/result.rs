@@ -26,7 +26,16 @@ pub struct RunResult {
     pub values: Vec<String>,
     /// Peak ground acceleration applied (strongest horizontal component) \[g\].
     pub pga_g: f64,
+    /// Counted as a collapse: the frame came down in the simulation, or a
+    /// storey's peak drift reached the sweep's collapse drift.
     pub collapsed: bool,
+    /// Whether the frame came down in the simulation itself (`None` in
+    /// results written before the drift criterion: `collapsed` was that).
+    #[serde(default)]
+    pub simulated_collapse: Option<bool>,
+    /// `"simulation"` or `"drift"`: why the run counts as a collapse.
+    #[serde(default)]
+    pub collapse_by: Option<String>,
     /// First output instant at which a storey or the roof had come down \[s\].
     pub collapse_time_s: Option<f64>,
     /// Peak interstorey drift ratio of each storey before any collapse \[1\].
@@ -41,6 +50,23 @@ pub struct RunResult {
 }
 
 impl RunResult {
+    /// Sets `collapsed` and `collapse_by` from the simulated collapse and the
+    /// sweep's collapse drift, so that a result read back is classified by
+    /// the sweep file as it is now.
+    pub fn classify(&mut self, collapse_drift: Option<f64>) {
+        let simulated = self.simulated_collapse.unwrap_or(self.collapsed);
+        let drift = collapse_drift.is_some_and(|limit| self.max_drift() >= limit);
+        self.simulated_collapse = Some(simulated);
+        self.collapsed = simulated || drift;
+        self.collapse_by = if simulated {
+            Some("simulation".into())
+        } else if drift {
+            Some("drift".into())
+        } else {
+            None
+        };
+    }
+
     /// Largest storey drift.
     pub fn max_drift(&self) -> f64 {
         self.peak_drift.iter().copied().fold(0.0, f64::max)
@@ -76,7 +102,9 @@ pub fn done(spec: &RunSpec) -> Option<RunResult> {
         return None;
     }
     let text = std::fs::read_to_string(path(&spec.dir, RESULT_FILE)).ok()?;
-    toml::from_str(&text).ok()
+    let mut r: RunResult = toml::from_str(&text).ok()?;
+    r.classify(spec.collapse_drift);
+    Some(r)
 }
 
 /// Writes `name` in `dir` through a temporary file, so that a file of that
@@ -92,4 +120,72 @@ pub fn write_atomically(dir: &Path, name: &str, text: &str) -> std::io::Result<(
 pub fn save(spec: &RunSpec, result: &RunResult) -> std::io::Result<()> {
     let text = toml::to_string(result).map_err(std::io::Error::other)?;
     write_atomically(&spec.dir, RESULT_FILE, &text)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(collapsed: bool, drifts: &[f64]) -> RunResult {
+        RunResult {
+            label: "r".into(),
+            record: "acc_1".into(),
+            level_kind: "pga".into(),
+            level: 1.0,
+            values: Vec::new(),
+            pga_g: 1.0,
+            collapsed,
+            simulated_collapse: None,
+            collapse_by: None,
+            collapse_time_s: None,
+            peak_drift: drifts.to_vec(),
+            debris_reach_m: None,
+            roof_drop_m: 0.0,
+            broken_springs: 0,
+            steps: 1,
+            simulated_s: 1.0,
+            wall_s: 1.0,
+        }
+    }
+
+    #[test]
+    fn a_storey_past_the_collapse_drift_is_a_collapse_by_drift() {
+        let mut r = run(false, &[0.02, 0.12, 0.05]);
+        r.classify(Some(0.10));
+        assert!(r.collapsed);
+        assert_eq!(r.collapse_by.as_deref(), Some("drift"));
+        assert_eq!(r.simulated_collapse, Some(false));
+        // The same result under a sweep without the criterion stood.
+        r.classify(None);
+        assert!(!r.collapsed);
+        assert_eq!(r.collapse_by, None);
+    }
+
+    #[test]
+    fn a_simulated_collapse_stays_one_whatever_the_drift() {
+        let mut r = run(true, &[0.01]);
+        r.classify(Some(0.10));
+        assert!(r.collapsed);
+        assert_eq!(r.collapse_by.as_deref(), Some("simulation"));
+        r.classify(None);
+        assert!(r.collapsed);
+    }
+
+    #[test]
+    fn a_result_written_before_the_criterion_reads_back_classified() {
+        // No `simulated_collapse` or `collapse_by`: `collapsed` was the
+        // simulated collapse.
+        let mut r = run(false, &[0.15]);
+        let text = toml::to_string(&r)
+            .unwrap()
+            .lines()
+            .filter(|l| !l.starts_with("simulated_collapse") && !l.starts_with("collapse_by"))
+            .collect::<Vec<_>>()
+            .join("\n");
+        let mut back: RunResult = toml::from_str(&text).unwrap();
+        back.classify(Some(0.10));
+        r.classify(Some(0.10));
+        assert_eq!(back, r);
+        assert!(back.collapsed);
+    }
 }

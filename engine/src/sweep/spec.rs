@@ -92,6 +92,9 @@ pub struct Sweep {
     pub scene_text: String,
     pub output: PathBuf,
     pub keep: Keep,
+    /// Peak storey drift ratio from which a run counts as a collapse
+    /// (sidesway), `None` when only a simulated collapse counts.
+    pub collapse_drift: Option<f64>,
     pub set: Vec<Setting>,
     /// Empty: the base scene's own ground motion.
     pub records: Vec<Record>,
@@ -109,6 +112,12 @@ pub struct Sweep {
     /// Where the intensity axis is, for errors of its levels.
     pub intensity_origin: Origin,
 }
+
+/// Peak storey drift ratio from which a run counts as a sidesway collapse
+/// unless the sweep file says otherwise: the 10 % of Vamvatsikos and Cornell's
+/// IDA (2002), past which an RC frame has lost its lateral stability even
+/// where a run ends before it has come down.
+pub const DEFAULT_COLLAPSE_DRIFT: f64 = 0.10;
 
 /// Reads and validates a sweep file.
 pub fn load(path: &Path) -> Result<Sweep, SceneError> {
@@ -187,6 +196,17 @@ pub fn parse(text: &str, file: &Path) -> Result<Sweep, SceneError> {
             return Err(c.err(
                 &key(&["sweep", "keep"]),
                 format!("`{other}` is not \"summary\" or \"recording\""),
+            ));
+        }
+    };
+    let collapse_drift = match raw.sweep.collapse_drift {
+        None => Some(DEFAULT_COLLAPSE_DRIFT),
+        Some(0.0) => None,
+        Some(d) if d.is_finite() && d > 0.0 && d < 1.0 => Some(d),
+        Some(d) => {
+            return Err(c.err(
+                &key(&["sweep", "collapse_drift"]),
+                format!("must be a drift ratio between 0 and 1 (0 turns it off), got {d}"),
             ));
         }
     };
@@ -278,6 +298,7 @@ pub fn parse(text: &str, file: &Path) -> Result<Sweep, SceneError> {
         scene_text,
         output: c.resolve(&raw.sweep.output),
         keep,
+        collapse_drift,
         set,
         records,
         axis,

@@ -122,7 +122,7 @@ fn csv(runs: &[&RunResult], names: &[&str], storeys: usize) -> String {
     for n in names {
         s.push_str(&format!(",{}", quote(n)));
     }
-    s.push_str(",level,pga_g,collapsed,collapse_time_s");
+    s.push_str(",level,pga_g,collapsed,collapse_by,collapse_time_s");
     for k in 1..=storeys {
         s.push_str(&format!(",peak_drift_{k}"));
     }
@@ -133,6 +133,7 @@ fn csv(runs: &[&RunResult], names: &[&str], storeys: usize) -> String {
         cells.push(r.level().label());
         cells.push(format!("{:.4}", r.pga_g));
         cells.push(r.collapsed.to_string());
+        cells.push(r.collapse_by.clone().unwrap_or_default());
         cells.push(
             r.collapse_time_s
                 .map_or(String::new(), |t| format!("{t:.3}")),
@@ -187,7 +188,11 @@ fn markdown(sweep: &Sweep, runs: &[&RunResult], names: &[&str], storeys: usize) 
         cells.extend(r.values.iter().cloned());
         cells.push(r.level().label());
         cells.push(format!("{:.3}", r.pga_g));
-        cells.push(if r.collapsed { "yes" } else { "no" }.into());
+        cells.push(match r.collapse_by.as_deref() {
+            Some("drift") => "yes (drift)".into(),
+            _ if r.collapsed => "yes".into(),
+            _ => "no".into(),
+        });
         cells.push(
             r.collapse_time_s
                 .filter(|_| r.collapsed)

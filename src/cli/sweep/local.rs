@@ -266,6 +266,9 @@ impl<'a> Tally<'a> {
             Outcome::Ran(r) | Outcome::Skipped(r) => {
                 self.runs[task] += 1;
                 let what = match r.collapse_time_s {
+                    _ if r.collapse_by.as_deref() == Some("drift") => {
+                        format!("collapse (drift {:.1} %)", r.max_drift() * 100.0)
+                    }
                     Some(t) if r.collapsed => format!("collapse at {t:.2} s"),
                     _ if r.collapsed => "collapse".to_string(),
                     _ => "no collapse".to_string(),

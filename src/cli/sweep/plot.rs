@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use anyhow::Context;
+use engine::chart::legend;
 use engine::sweep::ida::State;
 use plotters::prelude::*;
 
@@ -19,16 +20,18 @@ fn finish(r: Drawn, file: &Path) -> anyhow::Result<()> {
 
 /// P(collapse) against PGA: each group's fitted curve and empirical points.
 pub fn fragility(fits: &[GroupFit], file: &Path, _font: &Font) -> anyhow::Result<()> {
-    let hi = fits
+    // The fitted curves out to two dispersions above their median, but not
+    // past twice the largest intensity observed: a fit whose median lies
+    // beyond every run is drawn where the data are.
+    let observed = fits
         .iter()
-        .flat_map(|f| {
-            f.points
-                .iter()
-                .map(|p| p.0)
-                .chain(f.fit.map(|fit| fit.median * (2.0 * fit.beta).exp()))
-        })
-        .fold(0.1f64, f64::max)
-        * 1.15;
+        .flat_map(|f| f.points.iter().map(|p| p.0))
+        .fold(0.1f64, f64::max);
+    let fitted = fits
+        .iter()
+        .filter_map(|f| f.fit.map(|fit| fit.median * (2.0 * fit.beta).exp()))
+        .fold(observed, f64::max);
+    let hi = fitted.min(2.0 * observed) * 1.15;
     let draw = || -> Drawn {
         let root = BitMapBackend::new(file, (1000, 700)).into_drawing_area();
         root.fill(&WHITE)?;
@@ -75,13 +78,7 @@ pub fn fragility(fits: &[GroupFit], file: &Path, _font: &Font) -> anyhow::Result
                     });
             }
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .label_font(("sans-serif", 18))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .draw()?;
+        legend(&mut chart, SeriesLabelPosition::LowerRight, 18)?;
         root.present()?;
         Ok(())
     };
@@ -152,13 +149,7 @@ pub fn ida(gathered: &[Gathered], file: &Path, _font: &Font) -> anyhow::Result<(
                     .map(|&p| Circle::new(p, 4, c.filled())),
             )?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .label_font(("sans-serif", 16))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .draw()?;
+        legend(&mut chart, SeriesLabelPosition::LowerRight, 16)?;
         root.present()?;
         Ok(())
     };

@@ -16,8 +16,8 @@ mod window;
 use std::time::Duration;
 
 use crossbeam_channel::{Receiver, Sender};
-use engine::pipeline::Progress;
-use engine::record::{LiveCommand, LiveMessage};
+use types::Progress;
+use types::{LiveCommand, LiveMessage};
 
 pub use controls::{Action, SHORTCUTS, actions, apply};
 pub use measure::{Distance, Measure, format_length};

@@ -102,10 +102,11 @@ fn time_plot(
 
 #[cfg(test)]
 mod tests {
-    use engine::record::{FrameSink, Recorder, ResponseSample, RunStatus, RunSummary};
+    use engine::record::{FrameSink, Recorder, RecordingSource};
+    use types::{ResponseSample, RunStatus, RunSummary};
 
     use super::*;
-    use crate::store::{FrameStore, MemorySource, open_recording};
+    use crate::store::{FrameStore, MemorySource};
 
     /// Runs two egui frames of the whole window layout over `store` without a
     /// renderer; returns the state afterwards.
@@ -135,7 +136,7 @@ mod tests {
         let frames = crate::synthetic::collapse(&header, 4, 0.8);
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("run.h5");
-        let storeys = engine::metrics::Levels::of_model(&header.model)
+        let storeys = types::Levels::of_model(&header.model)
             .storey_heights()
             .len();
         let mut rec: Box<dyn FrameSink> = Box::new(Recorder::create(&path, &header).unwrap());
@@ -164,7 +165,9 @@ mod tests {
             debris: None,
         })
         .unwrap();
-        let with = draw(open_recording(&path, false).unwrap());
+        let with = draw(FrameStore::new(Box::new(
+            RecordingSource::open(&path, false).unwrap(),
+        )));
         assert!(with.store.response().is_some());
         assert!(with.message.is_none(), "{:?}", with.message);
         let without = draw(FrameStore::new(Box::new(MemorySource::new(header, frames))));

@@ -4,7 +4,7 @@
 
 use std::collections::VecDeque;
 
-use engine::pipeline::Progress;
+use types::Progress;
 
 /// Wall-clock span the step rate is measured over \[s\].
 pub const RATE_WINDOW: f64 = 2.0;

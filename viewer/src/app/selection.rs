@@ -3,7 +3,7 @@
 
 use std::collections::BTreeSet;
 
-use engine::record::{BlockState, Frame, MemberKind, ModelRecord, SpringState};
+use types::{BlockState, Frame, MemberKind, ModelRecord, SpringState};
 
 /// Blocks of the column on grid line `grid`, in every storey or in one.
 pub fn column_blocks(model: &ModelRecord, grid: [u32; 2], storey: Option<u32>) -> BTreeSet<usize> {
@@ -134,7 +134,7 @@ pub fn block_info(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use engine::record::{BlockRecord, InterfaceRecord, MemberRecord, SpringKind, SpringRecord};
+    use types::{BlockRecord, InterfaceRecord, MemberRecord, SpringKind, SpringRecord};
 
     /// Two column lines, two storeys, one block per column per storey, and a beam.
     fn model() -> ModelRecord {

@@ -3,7 +3,7 @@
 //! drawing so that what the plots show can be checked without a window.
 
 use egui::Color32;
-use engine::record::{Energies, ResponseHistory};
+use types::{Energies, ResponseHistory};
 
 /// One line of a plot: its legend name, colour and (time \[s\], value) points.
 #[derive(Clone, Debug, PartialEq)]

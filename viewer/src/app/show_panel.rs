@@ -4,7 +4,7 @@
 //! screenshot all obey.
 
 use egui::Ui;
-use engine::record::MemberKind;
+use types::MemberKind;
 
 use super::measure::format_length;
 use super::state::ViewerState;

@@ -4,8 +4,8 @@
 use std::collections::{BTreeSet, HashSet};
 
 use crossbeam_channel::{Receiver, Sender};
-use engine::pipeline::Progress;
-use engine::record::LiveCommand;
+use types::LiveCommand;
+use types::Progress;
 
 use crate::camera::{Camera, NamedView};
 use crate::colour::ColourMode;
@@ -359,8 +359,7 @@ mod tests {
         s.filter.section = Some("-x=1".parse().unwrap());
         assert_eq!(s.pick(x, y, 300.0, 200.0), Some(1));
         s.filter.section = None;
-        s.filter
-            .set_kind_shown(engine::record::MemberKind::Column, false);
+        s.filter.set_kind_shown(types::MemberKind::Column, false);
         assert!(s.instances().is_empty());
         assert_eq!(s.pick(x, y, 300.0, 200.0), None);
     }

@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use engine::record::Frame;
+use types::Frame;
 
 /// Frames keyed by index; evicts the least recently used beyond `capacity`.
 #[derive(Debug)]

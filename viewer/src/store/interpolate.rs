@@ -2,8 +2,8 @@
 //! the shorter arc, so slow motion of a recording sampled at the output interval
 //! stays smooth.
 
-use engine::record::Frame;
 use glam::{DQuat, DVec3};
+use types::Frame;
 
 /// The two frames around an instant and how far between them it lies.
 #[derive(Clone, Copy, Debug, PartialEq)]

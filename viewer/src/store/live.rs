@@ -4,9 +4,9 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use crossbeam_channel::{Receiver, RecvTimeoutError, TryRecvError};
-use engine::record::{Energies, Event, Frame, LiveMessage, RecordingHeader, RunSummary};
+use types::{Energies, Event, Frame, LiveMessage, RecordingHeader, RunSummary};
 
-use super::{FrameSource, MemorySource, StoreError};
+use super::{FrameSource, MemorySource, SourceError, StoreError};
 
 /// A live run: everything received so far, in memory; [`FrameSource::refresh`]
 /// drains the channel without blocking.
@@ -68,7 +68,7 @@ impl FrameSource for LiveSource {
         self.held.times()
     }
 
-    fn frame(&mut self, index: usize) -> Result<Arc<Frame>, StoreError> {
+    fn frame(&mut self, index: usize) -> Result<Arc<Frame>, SourceError> {
         self.held.frame(index)
     }
 
@@ -84,7 +84,7 @@ impl FrameSource for LiveSource {
         self.held.summary()
     }
 
-    fn refresh(&mut self) -> Result<bool, StoreError> {
+    fn refresh(&mut self) -> Result<bool, SourceError> {
         let mut any = false;
         for _ in 0..MAX_MESSAGES_PER_REFRESH {
             match self.rx.try_recv() {

@@ -2,9 +2,9 @@
 
 use std::sync::Arc;
 
-use engine::record::{Energies, Event, Frame, RecordingHeader, RunSummary};
+use types::{Energies, Event, Frame, RecordingHeader, RunSummary};
 
-use super::{FrameSource, StoreError};
+use super::{FrameSource, SourceError};
 
 /// A complete list of frames in memory.
 pub struct MemorySource {
@@ -66,11 +66,11 @@ impl FrameSource for MemorySource {
         &self.times
     }
 
-    fn frame(&mut self, index: usize) -> Result<Arc<Frame>, StoreError> {
+    fn frame(&mut self, index: usize) -> Result<Arc<Frame>, SourceError> {
         self.frames
             .get(index)
             .cloned()
-            .ok_or(StoreError::FrameIndex {
+            .ok_or(SourceError::FrameIndex {
                 index,
                 count: self.frames.len(),
             })

@@ -1,24 +1,23 @@
 //! The frame store: what the renderer and UI ask for the state at the time cursor.
 //!
 //! A [`FrameSource`] is either a live engine feeding a channel ([`LiveSource`]) or a
-//! recording on disk read lazily; the [`FrameStore`] over it adds a small cache and
+//! recording on disk read lazily (the engine's `RecordingSource`); the [`FrameStore`] over it adds a small cache and
 //! interpolation between recorded frames, so the UI never knows which it has.
 
 mod cache;
 mod interpolate;
 mod live;
 mod memory;
-mod recording;
 
 use std::sync::Arc;
 
-use engine::record::{Energies, Event, Frame, RecordingHeader, ResponseHistory, RunSummary};
+use types::{Energies, Event, Frame, RecordingHeader, ResponseHistory, RunSummary};
 
 pub use cache::FrameCache;
 pub use interpolate::{Bracket, bracket, interpolate_poses};
 pub use live::LiveSource;
 pub use memory::MemorySource;
-pub use recording::{RecordingSource, open_recording};
+pub use types::{FrameSource, SourceError};
 
 /// Why the store could not produce a state.
 #[derive(Debug, thiserror::Error)]
@@ -38,42 +37,9 @@ pub enum StoreError {
     #[error("the live engine stopped before sending its model")]
     NoHeader,
     #[error(transparent)]
-    Recording(#[from] engine::record::RecordingError),
+    Read(#[from] SourceError),
     #[error("{0}")]
     Source(String),
-}
-
-/// Where frames come from. Implemented by the live channel, the recording reader and
-/// an in-memory list (tests, small scenes).
-pub trait FrameSource: Send {
-    fn header(&self) -> &RecordingHeader;
-    /// Times of the frames held so far, increasing.
-    fn times(&self) -> &[f64];
-    fn frame_count(&self) -> usize {
-        self.times().len()
-    }
-    fn frame(&mut self, index: usize) -> Result<Arc<Frame>, StoreError>;
-    /// Energies of every frame held so far, in frame order (the energy plot).
-    fn energies(&self) -> &[Energies];
-    fn events(&self) -> &[Event] {
-        &[]
-    }
-    fn summary(&self) -> Option<&RunSummary> {
-        None
-    }
-    /// Response histories (drifts, base shear) of the frames held so far;
-    /// `None` where the source keeps none (a live run, an older recording).
-    fn response(&self) -> Option<&ResponseHistory> {
-        None
-    }
-    /// Picks up frames that arrived since the last call; `Ok(true)` if any did.
-    fn refresh(&mut self) -> Result<bool, StoreError> {
-        Ok(false)
-    }
-    /// Whether more frames may still arrive (live run, followed file).
-    fn is_growing(&self) -> bool {
-        false
-    }
 }
 
 /// The interpolated state of the model at one instant.
@@ -146,7 +112,7 @@ impl FrameStore {
     }
 
     pub fn refresh(&mut self) -> Result<bool, StoreError> {
-        self.source.refresh()
+        Ok(self.source.refresh()?)
     }
 
     /// Time span held, `None` while empty.
@@ -226,7 +192,7 @@ impl FrameStore {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use engine::record::{BlockRecord, MemberKind, ModelRecord};
+    use types::{BlockRecord, MemberKind, ModelRecord};
 
     /// A model of `n` unit blocks in a row along x.
     pub fn header(n: usize) -> RecordingHeader {

@@ -43,6 +43,9 @@ pub fn params(spec: &ContactSpec) -> ContactParams {
         max_impact_sweeps: spec
             .max_iterations
             .max(ContactParams::default().max_impact_sweeps),
+        sleep: spec.sleep,
+        sleep_speed: spec.sleep_speed,
+        sleep_time: spec.sleep_time,
         ..ContactParams::default()
     }
 }
@@ -138,7 +141,9 @@ impl Stage for Contacts {
         // impact was found after it happened; its small potential energy is booked
         // against the impact loss so the balance closes.
         w.energies.impact += stats.impact_loss - stats.correction_work;
-        w.energies.friction += stats.friction_loss;
+        // What sleeping takes (the last creep of blocks coming to rest) is
+        // contact dissipation too.
+        w.energies.friction += stats.friction_loss + stats.sleep_loss;
         w.energies.input_work += stats.boundary_work;
         w.counters.contacts = stats.contacts as u32;
         w.contact_totals.accumulate(&stats);

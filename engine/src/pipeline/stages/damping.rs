@@ -28,7 +28,7 @@ use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::World;
 
 /// `[effects.damping] mass_proportional_per_s`, and the settling damping of
-/// `[settling] damping_per_s`.
+/// `[settling] damping_per_s` or of a load stage's `damping_per_s`.
 pub const EFFECT: Effect = Effect {
     id: EffectId::Damping,
     scene_key: "effects.damping.mass_proportional_per_s",
@@ -38,7 +38,8 @@ pub const EFFECT: Effect = Effect {
 
 fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, crate::scene::SceneError> {
     let alpha = s.scene.effects.mass_damping;
-    let settling = s.scene.settling.is_some_and(|s| s.damping > 0.0);
+    let settling = s.scene.settling.is_some_and(|s| s.damping > 0.0)
+        || s.scene.stages.iter().any(|s| s.damping > 0.0);
     Ok(if alpha > 0.0 || settling {
         vec![Placed::new(Slot::Dissipate, MassDamping::new(alpha))]
     } else {

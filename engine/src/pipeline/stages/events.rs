@@ -20,8 +20,9 @@ pub const EFFECT: Effect = Effect {
 
 fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, crate::scene::SceneError> {
     let mut scheduled = Vec::new();
+    let mut held = Vec::new();
     for e in &s.scene.events {
-        scheduled.push(Scheduled {
+        let event = Scheduled {
             time: e.time,
             blocks: crate::model::select(&s.world.blocks, &e.select)?,
             action: match &e.action {
@@ -29,12 +30,18 @@ fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, crate::scene::SceneError> {
                 EventAction::Cut => Action::Cut,
                 EventAction::Impulse(v) => Action::Impulse(*v),
             },
-        });
+        };
+        match e.stage {
+            Some(k) => held.push((k, event)),
+            None => scheduled.push(event),
+        }
     }
-    Ok(if scheduled.is_empty() {
+    Ok(if scheduled.is_empty() && held.is_empty() {
         Vec::new()
     } else {
-        vec![Placed::new(Slot::Impose, Events::new(scheduled))]
+        let mut events = Events::new(scheduled);
+        events.held = held;
+        vec![Placed::new(Slot::Impose, events)]
     })
 }
 
@@ -56,12 +63,25 @@ pub struct Scheduled {
 pub struct Events {
     /// Pending events, sorted by time.
     pending: Vec<Scheduled>,
+    /// Events of a load stage not yet begun, with the stage; their times
+    /// count from its start.
+    held: Vec<(usize, Scheduled)>,
+}
+
+/// What the events stage carries between steps.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Saved {
+    pending: Vec<Scheduled>,
+    held: Vec<(usize, Scheduled)>,
 }
 
 impl Events {
     pub fn new(mut pending: Vec<Scheduled>) -> Self {
         pending.sort_by(|a, b| a.time.total_cmp(&b.time));
-        Events { pending }
+        Events {
+            pending,
+            held: Vec::new(),
+        }
     }
 
     /// Adds an event (e.g. from the live viewer); it fires at the next step if
@@ -77,19 +97,36 @@ impl Stage for Events {
         "events"
     }
 
-    /// The events still to fire.
+    /// The events still to fire, and those of stages not yet begun.
     fn save(&self) -> Result<Vec<u8>, CheckpointError> {
-        checkpoint::encode(&self.pending)
+        checkpoint::encode(&Saved {
+            pending: self.pending.clone(),
+            held: self.held.clone(),
+        })
     }
 
     fn restore(&mut self, state: &[u8]) -> Result<(), CheckpointError> {
-        self.pending = checkpoint::decode(state)?;
+        let saved: Saved = checkpoint::decode(state)?;
+        self.pending = saved.pending;
+        self.held = saved.held;
         Ok(())
     }
 
     fn run(&mut self, w: &mut World) -> Result<(), StageError> {
         if w.phase == Phase::Settling {
             return Ok(());
+        }
+        // Events of a stage that began are timed from its start.
+        let mut k = 0;
+        while k < self.held.len() {
+            match w.staging.stage_start(self.held[k].0) {
+                Some(start) => {
+                    let (_, mut e) = self.held.remove(k);
+                    e.time += start;
+                    self.push(e);
+                }
+                None => k += 1,
+            }
         }
         while self
             .pending

@@ -1,4 +1,5 @@
-//! Gravity on every dynamic block, ramped in while settling.
+//! Gravity on every dynamic block, ramped in while settling or by the load
+//! stages (`pipeline::load_stages`).
 
 use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
@@ -24,7 +25,9 @@ fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, crate::scene::SceneError> {
 /// the step is booked as input for the energy balance. At this point of the
 /// step the velocities are the mid-step ones the drift used, so the step's
 /// displacement is `v Δt` exactly. In the main phase the gravitational
-/// potential stands for it.
+/// potential stands for it; while a load stage holds gravity at a factor
+/// other than 1, the potential counts the full weight, so the difference
+/// between the load applied and the full weight is booked as input.
 pub struct Gravity;
 
 impl Stage for Gravity {
@@ -33,15 +36,25 @@ impl Stage for Gravity {
     }
 
     fn run(&mut self, w: &mut World) -> Result<(), StageError> {
-        let g = w.gravity * w.load_scale;
-        let settling = w.phase == Phase::Settling;
+        let factor = w.load_scale * w.staging.gravity_factor();
+        let g = w.gravity * factor;
+        // The part of the load whose work the potential does not count.
+        let unbooked = if w.phase == Phase::Settling {
+            Some(g)
+        } else if factor != 1.0 {
+            Some(g - w.gravity)
+        } else {
+            None
+        };
         let mut work = 0.0;
         let b = &mut w.blocks;
         for i in 0..b.len() {
             if !b.kinematic[i] {
                 b.force[i] += g * b.mass[i];
-                if settling && !w.removed[i] {
-                    work += b.mass[i] * g.dot(&b.velocity[i]);
+                if let Some(u) = unbooked
+                    && !w.removed[i]
+                {
+                    work += b.mass[i] * u.dot(&b.velocity[i]);
                 }
             }
         }

@@ -9,7 +9,7 @@ use nalgebra::Vector3;
 use crate::loads::GroundMotion;
 use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
-use crate::pipeline::world::{GroundState, Phase, World};
+use crate::pipeline::world::{GroundState, World};
 
 /// `[ground_motion]`: the record (or protocol) the foundations follow.
 pub const EFFECT: Effect = Effect {
@@ -61,11 +61,11 @@ impl Stage for GroundShaking {
     }
 
     fn run(&mut self, w: &mut World) -> Result<(), StageError> {
-        let t = if w.phase == Phase::Settling {
-            0.0
-        } else {
-            w.time - self.start
-        };
+        // At rest while settling, and before the load stage that plays it.
+        let t = w
+            .staging
+            .ground_time(w.time, w.phase)
+            .map_or(0.0, |t| t - self.start);
         w.ground = GroundState {
             displacement: self.motion.displacement(t),
             velocity: self.motion.velocity(t),

@@ -1,5 +1,5 @@
-//! Constant point loads on selected blocks, ramped in while settling; their work
-//! is booked as input.
+//! Constant point loads on selected blocks, ramped in while settling or by
+//! the load stages (`pipeline::load_stages`); their work is booked as input.
 
 use nalgebra::Vector3;
 
@@ -18,21 +18,28 @@ pub const EFFECT: Effect = Effect {
 
 fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, crate::scene::SceneError> {
     let mut loads = Vec::new();
-    for l in &s.scene.loads {
+    let mut sources = Vec::new();
+    for (k, l) in s.scene.loads.iter().enumerate() {
         let blocks = crate::model::select(&s.world.blocks, &l.select)?;
         let share = l.force / blocks.len() as f64;
+        sources.extend(std::iter::repeat_n(k, blocks.len()));
         loads.extend(blocks.into_iter().map(|b| (b, share)));
     }
     Ok(if loads.is_empty() {
         Vec::new()
     } else {
-        vec![Placed::new(Slot::Force, PointLoads::new(loads))]
+        let mut stage = PointLoads::new(loads);
+        stage.sources = sources;
+        vec![Placed::new(Slot::Force, stage)]
     })
 }
 
 pub struct PointLoads {
     /// `(block, force per block at full scale)`.
     pub loads: Vec<(usize, Vector3<f64>)>,
+    /// The scene load each entry comes from, whose stage factor it takes
+    /// (all 0 for loads not from the scene).
+    pub sources: Vec<usize>,
     last: Vec<Option<(Vector3<f64>, Vector3<f64>)>>,
 }
 
@@ -40,6 +47,7 @@ impl PointLoads {
     pub fn new(loads: Vec<(usize, Vector3<f64>)>) -> Self {
         let n = loads.len();
         PointLoads {
+            sources: vec![0; n],
             loads,
             last: vec![None; n],
         }
@@ -68,7 +76,7 @@ impl Stage for PointLoads {
             if w.removed[i] {
                 continue;
             }
-            let f = f * w.load_scale;
+            let f = f * (w.load_scale * w.staging.load_factor(self.sources[k]));
             let x = w.blocks.position[i];
             if let Some((f_prev, x_prev)) = self.last[k] {
                 // Trapezoidal work of the load over the last drift.

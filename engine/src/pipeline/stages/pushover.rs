@@ -1,6 +1,8 @@
 //! Displacement-controlled pushover (`scene::pushover`). After settling, the
 //! control point is driven from its settled place to the target, reaching it
-//! at the end time, at a constant rate after a smooth start ([`push_path`]:
+//! at the end time (with load stages: over the duration of the stage that
+//! runs the push, from where the earlier stages left it, and held at the
+//! target after), at a constant rate after a smooth start ([`push_path`]:
 //! the rate rises as half a cosine over the first tenth of the push, so the
 //! frame is not kicked into motion — a rate starting at once would make the
 //! stiff servo accelerate the whole frame within a few steps, a spike of
@@ -30,7 +32,7 @@ use std::sync::{Arc, Mutex};
 use crate::model::BlockSet;
 use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
-use crate::pipeline::world::{Phase, World};
+use crate::pipeline::world::World;
 use crate::pushover::{CapacityCurve, CapacityPoint};
 use crate::record::MemberKind;
 use crate::scene::SceneError;
@@ -79,8 +81,19 @@ pub struct Pushover {
     start: Option<f64>,
     last: Option<(f64, f64)>,
     work: f64,
-    next_sample: f64,
+    /// Time of the next sample of the curve, from the push's start.
+    next_sample: Option<f64>,
     curve: Arc<Mutex<CapacityCurve>>,
+}
+
+/// The blocks of the top floor of a frame of `storeys` storeys (the
+/// pushover's roof control point); none without storeys.
+pub fn roof(b: &BlockSet, storeys: usize) -> Vec<usize> {
+    if storeys == 0 {
+        Vec::new()
+    } else {
+        floor(b, storeys as u32)
+    }
 }
 
 /// The blocks of floor `s`: its beams, joints and slabs, or where the storey
@@ -187,7 +200,7 @@ impl Pushover {
             start: None,
             last: None,
             work: 0.0,
-            next_sample: 0.0,
+            next_sample: None,
             curve: curve.clone(),
         };
         Ok((stage, curve))
@@ -232,13 +245,14 @@ impl Stage for Pushover {
     }
 
     fn run(&mut self, w: &mut World) -> Result<(), StageError> {
-        if w.phase == Phase::Settling {
+        // Without load stages, the main phase; else the push's stage on.
+        let Some((t0, span)) = w.staging.push_window(w.phase, self.end_time) else {
             return Ok(());
-        }
+        };
         let x = self.weighted(w, &self.control, false);
         let start = *self.start.get_or_insert(x);
         let u = x - start;
-        let goal = push_path(w.time / self.end_time) * self.target;
+        let goal = push_path((w.time - t0) / span) * self.target;
         let omega = 2.0 * PI / (SERVO_STEPS * w.dt);
         let (k, c) = (
             self.servo_mass * omega * omega,
@@ -262,8 +276,9 @@ impl Stage for Pushover {
             w.energies.input_work += work;
         }
         self.last = Some((load, at));
-        if w.time + 1e-12 >= self.next_sample {
-            self.next_sample += self.end_time / SAMPLES;
+        let next_sample = self.next_sample.get_or_insert(t0);
+        if w.time + 1e-12 >= *next_sample {
+            *next_sample += span / SAMPLES;
             let b = &w.blocks;
             let reaction: f64 = (0..b.len())
                 .filter(|&i| b.kinematic[i])

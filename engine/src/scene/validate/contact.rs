@@ -1,4 +1,5 @@
-//! `[contact]`: the restitution law, friction and the solver's iterations.
+//! `[contact]`: the restitution law, friction, the solver's iterations and the
+//! sleep rule of debris at rest.
 
 use super::*;
 
@@ -34,5 +35,8 @@ pub(super) fn contact(c: &Checker, r: &RawContact) -> R<ContactSpec> {
         restitution,
         friction: c.non_negative(r.friction, &p("friction"))?,
         max_iterations: r.max_iterations,
+        sleep: r.sleep,
+        sleep_speed: c.positive(r.sleep_speed_m_s, &p("sleep_speed_m_s"))?,
+        sleep_time: c.non_negative(r.sleep_time_s, &p("sleep_time_s"))?,
     })
 }

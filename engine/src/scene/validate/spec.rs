@@ -35,6 +35,9 @@ pub struct Scene {
     pub initial_conditions: Vec<super::super::initial::InitialCondition>,
     pub point_masses: Vec<super::super::initial::PointMass>,
     pub pushover: Option<super::super::pushover::PushoverSpec>,
+    /// The load stages, in order (`scene::load_stages`); empty: settling
+    /// before t = 0, then the analysis.
+    pub stages: Vec<super::super::load_stages::LoadStage>,
 }
 
 /// Where a value came from in the scene file, so that checks made later (against
@@ -198,7 +201,10 @@ pub enum EventAction {
 /// A scheduled blast or removal (docs/ARCHITECTURE.md, "The step").
 #[derive(Clone, Debug, PartialEq)]
 pub struct EventSpec {
+    /// \[s\], from t = 0, or from the start of `stage` when a stage lists it.
     pub time: f64,
+    /// The load stage the event belongs to.
+    pub stage: Option<usize>,
     pub select: Selection,
     pub action: EventAction,
 }
@@ -253,6 +259,11 @@ pub struct ContactSpec {
     pub restitution: RestitutionLaw,
     pub friction: f64,
     pub max_iterations: u32,
+    /// Whether debris at rest sleeps, and the speed \[m/s\] and time \[s\] of the
+    /// rule ([`crate::contact::ContactParams::sleep_speed`], `sleep_time`).
+    pub sleep: bool,
+    pub sleep_speed: f64,
+    pub sleep_time: f64,
 }
 
 /// Standard gravity [m/s²].

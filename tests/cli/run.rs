@@ -1,0 +1,128 @@
+//! `rubble run` end to end: scene -> recording, failures and interruptions.
+
+use std::path::{Path, PathBuf};
+
+use crate::common::{rubble, run_to, send_signal, spawn_run, succeed, wait_for_frame_after};
+use engine::record::{Recording, RunStatus};
+
+fn model(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("models")
+        .join(name)
+}
+
+#[test]
+fn run_writes_a_recording_with_settling_frames_and_a_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("portal.h5");
+    let stdout = succeed(&mut run_to(model("portal-frame.toml"), &out));
+    for want in [
+        "stages     integrate -> gravity -> bonds -> damping -> integrate",
+        "status     completed",
+        "balance    error",
+        "stage timings:",
+        "bonds",
+    ] {
+        assert!(stdout.contains(want), "missing {want:?} in\n{stdout}");
+    }
+    let rec = Recording::open(&out).unwrap();
+    let times = rec.times();
+    assert!(
+        times[0] < 0.0,
+        "the settling phase is recorded at negative times"
+    );
+    let summary = rec.summary().expect("finished run has a summary");
+    // Frames carry the true time of the step nearest their instant: the step
+    // is never shortened to land on one.
+    assert!((times[times.len() - 1] - 1.0).abs() <= 0.5 * summary.time_step);
+    assert!(
+        times.contains(&0.0),
+        "the settled state at t = 0 is a frame"
+    );
+    assert_eq!(summary.status, RunStatus::Completed);
+    assert!(
+        summary
+            .stages
+            .iter()
+            .any(|s| s.name == "bonds" && s.calls > 0)
+    );
+    assert_eq!(rec.header().model.blocks.len(), 18);
+}
+
+#[test]
+fn bad_scene_reports_file_line_and_field_and_fails() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(model("portal-frame.toml"))
+        .unwrap()
+        .replace("h_mm = 600", "h_mm = 0");
+    let scene = dir.path().join("bad.toml");
+    std::fs::write(&scene, &text).unwrap();
+    let res = rubble()
+        .arg("run")
+        .arg(&scene)
+        .arg("-o")
+        .arg(dir.path().join("x.h5"))
+        .output()
+        .unwrap();
+    assert!(!res.status.success());
+    let err = String::from_utf8_lossy(&res.stderr);
+    let line = text.lines().position(|l| l.contains("h_mm = 0")).unwrap() + 1;
+    assert!(
+        err.contains(&format!("bad.toml:{line}:")) && err.contains("sections.beam.h_mm"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn non_finite_state_stops_naming_block_time_and_stage_and_keeps_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(model("portal-frame.toml")).unwrap()
+        + "\n[[events]]\nat_s = 0.1\naction = \"impulse\"\nvelocity_m_s = [5e4, 0, 0]\nselect = { kind = \"beam\", blocks = [14] }\n";
+    let scene = dir.path().join("blowup.toml");
+    std::fs::write(&scene, text).unwrap();
+    let out = dir.path().join("blowup.h5");
+    let res = run_to(&scene, &out).output().unwrap();
+    assert_eq!(res.status.code(), Some(2));
+    let stdout = String::from_utf8_lossy(&res.stdout);
+    assert!(
+        stdout.contains("non-finite")
+            && stdout.contains("block 14")
+            && (stdout.contains("stage `") || stdout.contains("end of the step")),
+        "{stdout}"
+    );
+    let rec = Recording::open(&out).unwrap();
+    assert!(rec.frame_count() > 10, "frames up to the failure are kept");
+    match rec.summary().unwrap().status {
+        RunStatus::NonFinite { message } => assert!(message.contains("t = 0.1"), "{message}"),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn ctrl_c_stops_the_run_and_leaves_a_readable_recording() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(model("portal-frame.toml"))
+        .unwrap()
+        .replace("end_time_s = 1.0", "end_time_s = 600.0");
+    let scene = dir.path().join("long.toml");
+    std::fs::write(&scene, text).unwrap();
+    let out = dir.path().join("long.h5");
+    let child = spawn_run(&scene, &out);
+    // Wait until frames of the main phase are on disk, then interrupt.
+    wait_for_frame_after(&out, 0.1);
+    send_signal(&child, "INT");
+    let res = child.wait_with_output().unwrap();
+    assert_eq!(
+        res.status.code(),
+        Some(130),
+        "{}",
+        String::from_utf8_lossy(&res.stdout)
+    );
+    let rec = Recording::open(&out).unwrap();
+    assert!(matches!(
+        rec.summary().unwrap().status,
+        RunStatus::Interrupted { .. }
+    ));
+    assert!(rec.frame_count() > 50);
+}
