@@ -5,6 +5,7 @@
 
 pub mod broad_phase;
 pub mod ground;
+pub mod interval;
 mod impulse;
 pub mod narrow_phase;
 pub mod pair_filter;

@@ -1,4 +1,5 @@
 //! Stability of the explicit integration.
 
 pub mod spectrum;
+pub mod mass_scaling;
 pub mod timestep;

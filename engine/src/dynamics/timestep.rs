@@ -84,6 +84,12 @@ fn block_omega2(w: &World, blk: usize) -> f64 {
 
 use std::ops::AddAssign;
 
+/// Bound `ω = √(2λ_b)` on the highest frequency block `blk` takes part in
+/// \[rad/s\]; 0 for a block without springs.
+pub fn block_omega(w: &World, blk: usize) -> f64 {
+    (2.0 * block_omega2(w, blk)).max(0.0).sqrt()
+}
+
 /// Critical step over all dynamic blocks, for dashpot coefficient `beta` \[s\].
 pub fn estimate(w: &World, beta: f64) -> StepEstimate {
     let mut best = StepEstimate {
@@ -94,11 +100,10 @@ pub fn estimate(w: &World, beta: f64) -> StepEstimate {
         if w.blocks.kinematic[blk] || w.removed[blk] {
             continue;
         }
-        let omega2 = 2.0 * block_omega2(w, blk);
-        if omega2 <= 0.0 {
+        let omega = block_omega(w, blk);
+        if omega <= 0.0 {
             continue;
         }
-        let omega = omega2.sqrt();
         let xi = 0.5 * beta * omega;
         let dt = 2.0 / omega * ((1.0 + xi * xi).sqrt() - xi);
         if dt < best.critical {

@@ -84,6 +84,8 @@ pub struct Simulation {
     sequence: Option<load_stages::Sequence>,
     /// The load stages the last run went through.
     stage_records: Vec<crate::record::LoadStageRecord>,
+    /// What selective mass scaling added, when the scene asks for it.
+    mass_scaling: Option<crate::dynamics::mass_scaling::MassScalingReport>,
 }
 
 /// What the loop does after reading the live commands.
@@ -107,6 +109,16 @@ impl Simulation {
         };
         let mut world = World::new(model);
         world.gravity = scene.gravity();
+        // Before the stages are built and the step estimated: both see the
+        // scaled masses.
+        let mass_scaling = scene.mass_scaling.map(|spec| {
+            let safety = match scene.time_step {
+                TimeStep::SafetyFactor(sf) => sf,
+                TimeStep::Fixed { .. } => 1.0,
+            };
+            let beta = scene.effects.stiffness_damping;
+            crate::dynamics::mass_scaling::apply(&mut world, &spec, beta, safety)
+        });
         let mut setup = registry::Setup {
             scene,
             world: &world,
@@ -151,6 +163,7 @@ impl Simulation {
             wall_before: 0.0,
             sequence,
             stage_records: Vec::new(),
+            mass_scaling,
         };
         sim.nominal_dt = sim.choose_step()?;
         sim.world.dt = sim.nominal_dt;
@@ -333,6 +346,12 @@ impl Simulation {
             c.lock()
                 .map_or_else(|e| e.into_inner().clone(), |c| c.clone()),
         )
+    }
+
+    /// The mass selective mass scaling added, per member kind (`None` with
+    /// the scaling off).
+    pub fn mass_scaling(&self) -> Option<&crate::dynamics::mass_scaling::MassScalingReport> {
+        self.mass_scaling.as_ref()
     }
 
     /// Collapse duration and mode, once a run has ended.
@@ -658,6 +677,9 @@ impl Simulation {
         }
         self.collapse = Some(collapse);
         metrics.extend(self.capacity().map(|c| c.metrics()).unwrap_or_default());
+        if let Some(m) = &self.mass_scaling {
+            metrics.extend(m.metrics());
+        }
         if self.has_contacts() {
             let asleep = self.world.contact_step.asleep as f64;
             metrics.push(("contact_blocks_asleep".into(), asleep));

@@ -86,6 +86,21 @@ pub struct RawTimeStep {
     /// Raise the limits on the steps and frames of a run.
     pub max_steps: Option<f64>,
     pub max_frames: Option<f64>,
+    /// Selective mass scaling (`{ target_step_s, max_added_share }`).
+    pub mass_scaling: Option<RawMassScaling>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct RawMassScaling {
+    pub target_step_s: f64,
+    #[serde(default = "default_added_share")]
+    pub max_added_share: f64,
+}
+
+/// Most mass added to a member kind by default: 5 % of its own.
+fn default_added_share() -> f64 {
+    0.05
 }
 
 #[derive(Deserialize, Debug)]
@@ -339,6 +354,7 @@ pub struct RawContact {
     pub sleep: bool,
     pub sleep_speed_m_s: f64,
     pub sleep_time_s: f64,
+    pub max_step_s: f64,
 }
 
 impl Default for RawContact {
@@ -369,6 +385,7 @@ impl Default for RawContact {
             sleep: sleep.sleep,
             sleep_speed_m_s: sleep.sleep_speed,
             sleep_time_s: sleep.sleep_time,
+            max_step_s: 0.0,
         }
     }
 }

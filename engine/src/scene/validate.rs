@@ -49,6 +49,7 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
     super::ranges::check(&raw, text, &|p, reason| c.err(p, reason))?;
     let (end_time, output_interval) = run_times(c, &raw)?;
     let time_step = time_step(c, &raw)?;
+    let mass_scaling = mass_scaling(c, &raw)?;
     let effects = effects(c, &raw)?;
     let settling = settling(c, &raw)?;
     let limits = super::time_checks::check(
@@ -114,6 +115,7 @@ pub fn validate(text: &str, file: &str) -> Result<Scene, SceneError> {
         end_time,
         output_interval,
         time_step,
+        mass_scaling,
         settling,
         effects,
         frame,
@@ -201,6 +203,39 @@ fn time_step(c: &Checker, raw: &RawScene) -> R<TimeStep> {
         }
     };
     Ok(time_step)
+}
+
+/// `[time_step] mass_scaling`: a positive target step, at most the 1 ms cap
+/// on any step, and a share of added mass in [0, 1].
+fn mass_scaling(
+    c: &Checker,
+    raw: &RawScene,
+) -> R<Option<crate::dynamics::mass_scaling::MassScalingSpec>> {
+    let Some(m) = &raw.time_step.mass_scaling else {
+        return Ok(None);
+    };
+    let p = |k: &str| at!["time_step", "mass_scaling", k];
+    let target = c.positive(m.target_step_s, &p("target_step_s"))?;
+    if target > crate::pipeline::MAX_STEP {
+        return Err(c.err(
+            &p("target_step_s"),
+            format!(
+                "{target} s is above the {} s cap on any step",
+                crate::pipeline::MAX_STEP
+            ),
+        ));
+    }
+    let share = m.max_added_share;
+    if !(share.is_finite() && (0.0..=1.0).contains(&share)) {
+        return Err(c.err(
+            &p("max_added_share"),
+            format!("must be a share in [0, 1] of a member kind's mass, got {share}"),
+        ));
+    }
+    Ok(Some(crate::dynamics::mass_scaling::MassScalingSpec {
+        target_step: target,
+        max_added_share: share,
+    }))
 }
 
 /// `[effects]`.

@@ -106,6 +106,15 @@ pub fn cases(quick: bool) -> Vec<Case> {
         }
         // The shaking table's frame stays up at this level: nothing to impact.
         if problem == Problem::Demolition {
+            for step in [0.0, crate::pipeline::MAX_STEP] {
+                add(
+                    "contact step",
+                    Settings {
+                        contact_max_step: step,
+                        ..base
+                    },
+                );
+            }
             for law in [ImpactLaw::Concrete, ImpactLaw::Constant(0.5)] {
                 add(
                     "impact law",
@@ -127,6 +136,8 @@ fn finer(varies: &str, a: &Settings, b: &Settings) -> bool {
         "blocks per member" => a.blocks_per_member > b.blocks_per_member,
         "safety factor" => a.safety_factor < b.safety_factor,
         "lattice" => (a.moment_preserving, a.refinement) > (b.moment_preserving, b.refinement),
+        // Single rate is the reference of the multi-rate contact solve.
+        "contact step" => a.contact_max_step < b.contact_max_step,
         _ => a.impact_law == ImpactLaw::Concrete && b.impact_law != ImpactLaw::Concrete,
     }
 }
@@ -209,6 +220,7 @@ fn apply(scene: &mut Scene, s: &Settings) {
     if let ImpactLaw::Constant(e) = s.impact_law {
         scene.contact.restitution = RestitutionLaw::Constant(e);
     }
+    scene.contact.max_step = s.contact_max_step;
     scene.text = format!(
         "{}\n# accuracy study: {}, end at {} s\n",
         scene.text,

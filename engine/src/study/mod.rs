@@ -36,6 +36,9 @@ pub struct Settings {
     pub moment_preserving: bool,
     /// `[contact] restitution`.
     pub impact_law: ImpactLaw,
+    /// `[contact] max_step_s`: the contact solve's longest step \[s\]; 0 for
+    /// a solve on every step (single rate).
+    pub contact_max_step: f64,
 }
 
 /// Restitution law of the impacts.
@@ -57,6 +60,7 @@ impl Settings {
         refinement: 1,
         moment_preserving: true,
         impact_law: ImpactLaw::Concrete,
+        contact_max_step: 0.0,
     };
 
     /// The `[time_step]`, `[model]` and `[contact]` tables of these settings.
@@ -71,15 +75,21 @@ impl Settings {
             ImpactLaw::Constant(e) => format!("restitution = \"constant\"\ne = {e}"),
         };
         format!(
-            "[time_step]\nsafety_factor = {}\n\n[model]\nlattice_refinement = {}\nspring_placement = \"{placement}\"\n\n[contact]\n{contact}\n",
-            self.safety_factor, self.refinement
+            "[time_step]\nsafety_factor = {}\n\n[model]\nlattice_refinement = {}\nspring_placement = \"{placement}\"\n\n[contact]\n{contact}\nmax_step_s = {:e}\n",
+            self.safety_factor, self.refinement, self.contact_max_step
         )
     }
 
-    /// Short label of the settings, e.g. `sf 0.5, 4 blk, r1, mp, concrete e(v)`.
+    /// Short label of the settings, e.g. `sf 0.5, 4 blk, r1, mp, concrete e(v)`
+    /// (and the contact step where it is not every step).
     pub fn label(&self) -> String {
+        let contact = if self.contact_max_step > 0.0 {
+            format!(", contact step ≤ {} ms", self.contact_max_step * 1e3)
+        } else {
+            String::new()
+        };
         format!(
-            "sf {}, {} blk, r{}, {}, {}",
+            "sf {}, {} blk, r{}, {}, {}{contact}",
             self.safety_factor,
             self.blocks_per_member,
             self.refinement,

@@ -29,6 +29,10 @@ pub fn setting_of(case: &Case) -> String {
             s.impact_law.label(),
             s.safety_factor
         ),
+        "contact step" if s.contact_max_step > 0.0 => {
+            format!("max_step_s = {}", s.contact_max_step)
+        }
+        "contact step" => "every step (single rate)".to_string(),
         _ => s.label(),
     }
 }

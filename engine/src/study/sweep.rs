@@ -16,7 +16,7 @@ pub enum Sweep {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Case {
     /// The choice this run varies (`"safety factor"`, `"blocks per member"`,
-    /// `"lattice"`, `"impact law"`), for grouping in the report.
+    /// `"lattice"`, `"impact law"`, `"contact step"`), for grouping in the report.
     pub varies: &'static str,
     pub problem: Problem,
     pub settings: Settings,
@@ -108,6 +108,21 @@ pub fn cases(sweep: Sweep) -> Vec<Case> {
                 Settings {
                     impact_law: law,
                     safety_factor: sf,
+                    ..d
+                },
+            );
+        }
+    }
+
+    // The contact solve at its own step: single rate against the longest
+    // contact step, on the problems with impacts.
+    for p in [Problem::FreeFall, Problem::Rebound] {
+        for step in [0.0, crate::pipeline::MAX_STEP] {
+            add(
+                "contact step",
+                p,
+                Settings {
+                    contact_max_step: step,
                     ..d
                 },
             );

@@ -76,31 +76,51 @@ fn resume(text: &str, path: &Path, stop_at: Option<f64>) -> RunSummary {
     run_into(sim, recorder, stop_at)
 }
 
+/// Runs `text` whole and, to `split`, stopped while settling and at 0.123 s
+/// and resumed twice; asserts the two recordings are the same bit for bit.
+fn stopped_twice_equals_whole(text: &str, whole: &Path, split: &Path) {
+    let done = fresh(text, whole, None);
+    assert_eq!(done.status, RunStatus::Completed);
+
+    // Stopped while settling, then between two frames of the main phase
+    // (after the kick and the first broken springs), then run to the end.
+    let first = fresh(text, split, Some(-0.013));
+    assert!(matches!(first.status, RunStatus::Interrupted { time } if time < 0.0));
+    let second = resume(text, split, Some(0.123));
+    assert!(
+        matches!(second.status, RunStatus::Interrupted { time } if (time - 0.123).abs() < 1e-3),
+        "{:?}",
+        second.status
+    );
+    let last = resume(text, split, None);
+    assert_eq!(last.status, RunStatus::Completed);
+    assert_eq!(last.steps, done.steps);
+
+    let compared = bits::assert_identical(whole, split, &bits::WALL_CLOCK);
+    assert!(compared > 40, "{compared} datasets compared");
+}
+
+/// With the contact solve at its own step (`[contact] max_step_s`), the
+/// countdown to the next solve travels with the checkpoint: a run stopped
+/// between two solves resumes on the same steps.
+#[test]
+fn a_run_with_the_longer_contact_step_resumes_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = scene_text() + "\n[contact]\nmax_step_s = 1e-3\n";
+    let whole = dir.path().join("whole.h5");
+    stopped_twice_equals_whole(&text, &whole, &dir.path().join("split.h5"));
+    let rec = engine::record::Recording::open(&whole).unwrap();
+    let counters = rec.counters_all().unwrap();
+    assert!(counters.iter().any(|c| c.contacts > 0), "contacts happened");
+}
+
 #[test]
 fn a_run_stopped_twice_and_resumed_equals_the_uninterrupted_run_bit_for_bit() {
     let dir = tempfile::tempdir().unwrap();
     let text = scene_text();
     let whole = dir.path().join("whole.h5");
     let split = dir.path().join("split.h5");
-    let done = fresh(&text, &whole, None);
-    assert_eq!(done.status, RunStatus::Completed);
-
-    // Stopped while settling, then between two frames of the main phase
-    // (after the kick and the first broken springs), then run to the end.
-    let first = fresh(&text, &split, Some(-0.013));
-    assert!(matches!(first.status, RunStatus::Interrupted { time } if time < 0.0));
-    let second = resume(&text, &split, Some(0.123));
-    assert!(
-        matches!(second.status, RunStatus::Interrupted { time } if (time - 0.123).abs() < 1e-3),
-        "{:?}",
-        second.status
-    );
-    let last = resume(&text, &split, None);
-    assert_eq!(last.status, RunStatus::Completed);
-    assert_eq!(last.steps, done.steps);
-
-    let compared = bits::assert_identical(&whole, &split, &bits::WALL_CLOCK);
-    assert!(compared > 40, "{compared} datasets compared");
+    stopped_twice_equals_whole(&text, &whole, &split);
 
     // The scene did exercise what a checkpoint must carry, on both sides of
     // the stop at 0.123 s: broken springs, contacts, events, ground motion.

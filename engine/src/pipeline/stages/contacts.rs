@@ -6,6 +6,7 @@
 //! that last check: a frame swaying over or sinking onto the ground while every
 //! interface still holds must meet the ground and itself.
 
+use crate::contact::interval::ContactInterval;
 use crate::contact::solver::SolverState;
 use crate::contact::{ContactParams, ContactSolver, GroundPlane, PairFilter};
 use crate::pipeline::checkpoint::{self, CheckpointError};
@@ -25,7 +26,8 @@ pub const EFFECT: Effect = Effect {
 
 fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, crate::scene::SceneError> {
     Ok(if s.scene.effects.contacts {
-        let stage = Contacts::new(s.world, params(&s.scene.contact), 0.0);
+        let mut stage = Contacts::new(s.world, params(&s.scene.contact), 0.0);
+        stage.interval = ContactInterval::new(s.scene.contact.max_step);
         vec![Placed::new(Slot::Impact, stage)]
     } else {
         Vec::new()
@@ -55,6 +57,8 @@ pub struct Contacts {
     filter: PairFilter,
     /// Height of the ground plane at rest [m] (the top of the foundations).
     ground_height: f64,
+    /// Which steps solve, over how many steps each (`[contact] max_step_s`).
+    pub interval: ContactInterval,
 }
 
 impl Contacts {
@@ -80,6 +84,7 @@ impl Contacts {
             solver: ContactSolver::new(params),
             filter,
             ground_height,
+            interval: ContactInterval::new(0.0),
         }
     }
 }
@@ -105,17 +110,20 @@ impl Stage for Contacts {
         "contacts"
     }
 
-    /// The solver's state between steps and the pair filter (the topology
-    /// changes not yet taken travel with the world).
+    /// The solver's state between steps, the pair filter (the topology
+    /// changes not yet taken travel with the world) and the countdown to the
+    /// next solve.
     fn save(&self) -> Result<Vec<u8>, CheckpointError> {
-        checkpoint::encode(&(self.solver.state(), &self.filter))
+        checkpoint::encode(&(self.solver.state(), &self.filter, &self.interval))
     }
 
     fn restore(&mut self, state: &[u8]) -> Result<(), CheckpointError> {
-        let (solver, filter): (SolverState, PairFilter) = checkpoint::decode(state)?;
+        let (solver, filter, interval): (SolverState, PairFilter, ContactInterval) =
+            checkpoint::decode(state)?;
         checkpoint::same_len("contact blocks", filter.len(), self.filter.len())?;
         self.solver.restore(solver);
         self.filter = filter;
+        self.interval = interval;
         Ok(())
     }
 
@@ -136,7 +144,14 @@ impl Stage for Contacts {
             height: self.ground_height + w.ground.displacement.z,
             velocity: w.ground.velocity,
         };
-        let stats = self.solver.step(&mut w.blocks, &self.filter, &ground, w.dt);
+        let Some(dt) =
+            self.interval
+                .due(&self.solver, &self.filter, &w.blocks, &ground.velocity, w.dt)
+        else {
+            w.contact_step = ContactInterval::between(&w.contact_step);
+            return Ok(());
+        };
+        let stats = self.solver.step(&mut w.blocks, &self.filter, &ground, dt);
         // The position correction lifts penetrating blocks out, mostly where an
         // impact was found after it happened; its small potential energy is booked
         // against the impact loss so the balance closes.

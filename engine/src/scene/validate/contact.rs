@@ -1,5 +1,5 @@
-//! `[contact]`: the restitution law, friction, the solver's iterations and the
-//! sleep rule of debris at rest.
+//! `[contact]`: the restitution law, friction, the solver's iterations, the
+//! sleep rule of debris at rest and the longest contact step.
 
 use super::*;
 
@@ -31,7 +31,18 @@ pub(super) fn contact(c: &Checker, r: &RawContact) -> R<ContactSpec> {
     if r.max_iterations == 0 {
         return Err(c.err(&p("max_iterations"), "must be at least 1"));
     }
+    let max_step = r.max_step_s;
+    if !(max_step.is_finite() && (0.0..=crate::pipeline::MAX_STEP).contains(&max_step)) {
+        return Err(c.err(
+            &p("max_step_s"),
+            format!(
+                "must be 0 (a solve every step) or a step up to {} s, got {max_step}",
+                crate::pipeline::MAX_STEP
+            ),
+        ));
+    }
     Ok(ContactSpec {
+        max_step,
         restitution,
         friction: c.non_negative(r.friction, &p("friction"))?,
         max_iterations: r.max_iterations,

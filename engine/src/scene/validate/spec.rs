@@ -19,6 +19,8 @@ pub struct Scene {
     pub end_time: f64,
     pub output_interval: f64,
     pub time_step: TimeStep,
+    /// Selective mass scaling, off unless asked for (`[time_step] mass_scaling`).
+    pub mass_scaling: Option<crate::dynamics::mass_scaling::MassScalingSpec>,
     pub settling: Option<Settling>,
     pub effects: Effects,
     pub frame: FrameSpec,
@@ -264,6 +266,9 @@ pub struct ContactSpec {
     pub sleep: bool,
     pub sleep_speed: f64,
     pub sleep_time: f64,
+    /// Longest step of the contact solve \[s\], 0 for every step
+    /// ([`crate::contact::interval`]).
+    pub max_step: f64,
 }
 
 /// Standard gravity [m/s²].
