@@ -72,9 +72,8 @@ impl ContactInterval {
             return None;
         }
         let k = if filter.is_active() {
-            let active = |i: usize| {
-                !blocks.kinematic[i] && !filter.is_removed(i) && !solver.is_asleep(i)
-            };
+            let active =
+                |i: usize| !blocks.kinematic[i] && !filter.is_removed(i) && !solver.is_asleep(i);
             steps_for(
                 blocks,
                 active,

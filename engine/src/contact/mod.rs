@@ -5,8 +5,8 @@
 
 pub mod broad_phase;
 pub mod ground;
-pub mod interval;
 mod impulse;
+pub mod interval;
 pub mod narrow_phase;
 pub mod pair_filter;
 pub mod params;

@@ -98,7 +98,13 @@ fn factors(omegas: &[f64], critical: f64, beta: f64) -> Vec<f64> {
     let target = omega_for(critical, beta);
     omegas
         .iter()
-        .map(|&w| if w > target { (w / target).powi(2) } else { 1.0 })
+        .map(|&w| {
+            if w > target {
+                (w / target).powi(2)
+            } else {
+                1.0
+            }
+        })
         .collect()
 }
 

@@ -1,5 +1,5 @@
 //! Stability of the explicit integration.
 
-pub mod spectrum;
 pub mod mass_scaling;
+pub mod spectrum;
 pub mod timestep;

@@ -16,7 +16,12 @@ const MULTI_RATE: &str = "[contact]\nmax_step_s = 1e-3\n";
 fn drop_rebounds_to_e_squared_with_the_longer_contact_step() {
     let h = 1.0;
     let half = [0.5, 0.4, 0.25];
-    let mut w = Loose::with(&[block([0.0, 0.0, half[2] + h], half)], true, DT, MULTI_RATE);
+    let mut w = Loose::with(
+        &[block([0.0, 0.0, half[2] + h], half)],
+        true,
+        DT,
+        MULTI_RATE,
+    );
     let e0 = w.energy();
     let (mut bounced, mut peak, mut steps) = (false, f64::NEG_INFINITY, 0u64);
     for _ in 0..((2.0 * (2.0 * h / G).sqrt() + 1.0) / DT) as usize {
@@ -86,13 +91,12 @@ fn resting_pile_stays_at_rest_with_the_longer_contact_step() {
     }
     // What velocity Verlet shows at rest, with the contact step in place of
     // the step: a resting block leaves a solve at up to ½gΔt_c upward.
-    let slack: f64 = (0..10).map(|i| 0.5 * b.mass[i] * (0.5 * G * 1e-3).powi(2)).sum();
+    let slack: f64 = (0..10)
+        .map(|i| 0.5 * b.mass[i] * (0.5 * G * 1e-3).powi(2))
+        .sum();
     assert!(w.energy() <= e0 + slack + 1e-9 * e0.abs());
     let solves = w.w().contact_totals.broad_phase_runs;
-    assert!(
-        solves <= steps / 10 + 1,
-        "{solves} solves in {steps} steps"
-    );
+    assert!(solves <= steps / 10 + 1, "{solves} solves in {steps} steps");
 }
 
 /// A block at 50 m/s does not pass through a 0.2 m slab: the contact step

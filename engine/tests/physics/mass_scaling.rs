@@ -31,16 +31,17 @@ fn dynamic_mass(sim: &Simulation, kind: Option<MemberKind>) -> f64 {
         .sum()
 }
 
-/// At 1.5 times the portal's own step with no cap, the step reached is the
+/// At 1.3 times the portal's own step (the joints then get 69 % more mass,
+/// within the share of 1 allowed), the step reached is the
 /// target, the reported mass per kind is the masses' difference, only the
 /// blocks whose step was short got mass, and the foundations carry the
 /// scaled weight once the frame has settled.
 #[test]
 fn added_mass_is_the_masses_difference_and_the_foundations_carry_it() {
     let text = portal();
-    let (plain, mut scaled) = scaled_portal(&text, 1.5, 1.0);
+    let (plain, mut scaled) = scaled_portal(&text, 1.3, 1.0);
     let r = report(&scaled).clone();
-    let target = 1.5 * plain.time_step();
+    let target = 1.3 * plain.time_step();
     assert!((r.reached_step - target).abs() < 1e-12 * target, "{r:?}");
     assert!(
         (scaled.time_step() - target).abs() < 1e-9 * target,
@@ -88,9 +89,13 @@ fn added_mass_is_the_masses_difference_and_the_foundations_carry_it() {
         .sum();
     let weight = dynamic_mass(&scaled, None) * engine::scene::G;
     let added = r.added() * engine::scene::G;
-    assert!(added > 0.02 * weight, "added weight {added} N of {weight} N");
+    println!("reaction {reaction} N, weight {weight} N, of which added {added} N");
     assert!(
-        (reaction + weight).abs() < 0.005 * weight,
+        added > 0.01 * weight,
+        "added weight {added} N of {weight} N"
+    );
+    assert!(
+        (reaction + weight).abs() < 0.02 * added,
         "reaction {reaction} N, scaled weight {weight} N"
     );
 }
@@ -103,7 +108,10 @@ fn added_mass_is_capped_at_its_share_per_member_kind() {
     let (plain, scaled) = scaled_portal(&text, 2.0, 0.01);
     let r = report(&scaled);
     let target = 2.0 * plain.time_step();
-    assert!(r.reached_step < target && r.reached_step > plain.time_step(), "{r:?}");
+    assert!(
+        r.reached_step < target && r.reached_step > plain.time_step(),
+        "{r:?}"
+    );
     let most = r.classes.iter().map(|c| c.share()).fold(0.0, f64::max);
     assert!(most <= 0.01 * (1.0 + 1e-9), "{r:?}");
     assert!(most > 0.01 * (1.0 - 1e-6), "the cap is reached: {r:?}");
@@ -135,19 +143,19 @@ fn cantilever_period_rises_by_the_square_root_of_the_mass_factor() {
         }
         assert!(crossings.len() >= 3, "{crossings:?}");
         let t = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
-        let s = sim
-            .mass_scaling()
-            .map_or(1.0, |r| 1.0 + r.added() / r.classes.iter().map(|c| c.mass).sum::<f64>());
+        let s = sim.mass_scaling().map_or(1.0, |r| {
+            1.0 + r.added() / r.classes.iter().map(|c| c.mass).sum::<f64>()
+        });
         (t, s, sim.time_step())
     };
     let (t0, _, dt0) = period("");
     let (t1, s, _) = period(&format!(
         "[time_step]\nmass_scaling = {{ target_step_s = {:e}, max_added_share = 1.0 }}\n",
-        2.0 * dt0
+        1.3 * dt0
     ));
-    // Twice the step: four times the mass, less what stiffness damping's
+    // 1.3 times the step: 1.69 times the mass, less what stiffness damping's
     // own shortening of the step leaves to do.
-    assert!(s > 3.0 && s < 4.0 + 1e-9, "mass factor {s}");
+    assert!(s > 1.5 && s < 1.69 + 1e-9, "mass factor {s}");
     let expected = t0 * s.sqrt();
     assert!(
         (t1 - expected).abs() < 0.01 * expected,

@@ -144,10 +144,13 @@ impl Stage for Contacts {
             height: self.ground_height + w.ground.displacement.z,
             velocity: w.ground.velocity,
         };
-        let Some(dt) =
-            self.interval
-                .due(&self.solver, &self.filter, &w.blocks, &ground.velocity, w.dt)
-        else {
+        let Some(dt) = self.interval.due(
+            &self.solver,
+            &self.filter,
+            &w.blocks,
+            &ground.velocity,
+            w.dt,
+        ) else {
             w.contact_step = ContactInterval::between(&w.contact_step);
             return Ok(());
         };
