@@ -112,7 +112,7 @@ pub fn steps_for(
     dt: f64,
     max_step: f64,
 ) -> u32 {
-    if !(max_step > dt) {
+    if max_step <= dt {
         return 1;
     }
     let mut step = max_step;

@@ -158,7 +158,7 @@ pub fn apply(w: &mut World, spec: &MassScalingSpec, beta: f64, safety: f64) -> M
     };
     let wanted = spec.target_step / safety;
     let start = timestep::estimate(w, beta).critical;
-    let critical = if !(wanted > start) || !start.is_finite() {
+    let critical = if wanted <= start || !start.is_finite() {
         // Nothing to do: the model's own step is already at or above it.
         start.min(wanted)
     } else if within(wanted) {
