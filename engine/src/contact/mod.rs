@@ -6,6 +6,7 @@
 pub mod broad_phase;
 pub mod ground;
 mod impulse;
+pub mod interval;
 pub mod narrow_phase;
 pub mod pair_filter;
 pub mod params;

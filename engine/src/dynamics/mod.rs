@@ -1,4 +1,5 @@
 //! Stability of the explicit integration.
 
+pub mod mass_scaling;
 pub mod spectrum;
 pub mod timestep;
