@@ -68,6 +68,9 @@ pub struct Throughput {
     pub bond_wall: f64,
     /// Wall time of every stage (and output) \[s\].
     pub stages: Vec<StageTiming>,
+    /// Bytes the bond stage moves per spring and step, from the model's
+    /// layout (see [`crate::pipeline::stages::bonds::bytes_per_spring`]).
+    pub bond_bytes: f64,
 }
 
 impl Throughput {
@@ -86,15 +89,14 @@ impl Throughput {
         self.wall / (self.steps as f64 * self.time_step)
     }
 
-    /// Bytes the bond stage moves per spring slot and step, from the layout
-    /// (see [`crate::pipeline::stages::bonds::bytes_per_slot`]).
-    pub fn bond_bytes_per_spring(&self) -> usize {
-        crate::pipeline::stages::bonds::bytes_per_slot()
+    /// Bytes the bond stage moves per spring and step, from the layout.
+    pub fn bond_bytes_per_spring(&self) -> f64 {
+        self.bond_bytes
     }
 
     /// The bond stage's memory traffic at its measured rate \[bytes/s\].
     pub fn bond_bandwidth(&self) -> f64 {
-        self.bond_updates_per_second() * self.bond_bytes_per_spring() as f64
+        self.bond_updates_per_second() * self.bond_bytes
     }
 }
 
@@ -105,6 +107,8 @@ pub fn measure(storeys: usize, bays: usize, steps: u64) -> Throughput {
     let model = Model::from_scene(&scene);
     let springs = model.spring_count();
     let blocks = model.blocks.len();
+    let bond_bytes =
+        crate::pipeline::stages::bonds::bytes_per_spring(&model.springs, &model.interfaces);
     let mut sim = Simulation::new(&scene, model).expect("benchmark simulation builds");
     let t0 = Instant::now();
     for _ in 0..steps {
@@ -125,6 +129,7 @@ pub fn measure(storeys: usize, bays: usize, steps: u64) -> Throughput {
         wall,
         bond_wall,
         stages,
+        bond_bytes,
     }
 }
 

@@ -54,8 +54,8 @@ struct Frame {
     updates_per_s: f64,
     bond_updates_per_s: f64,
     wall_per_simulated_s: f64,
-    /// Bytes the bond stage moves per spring slot and step (from the layout).
-    bond_bytes_per_spring: usize,
+    /// Bytes the bond stage moves per spring and step (from the layout).
+    bond_bytes_per_spring: f64,
     /// Those bytes at the measured bond rate [bytes/s].
     bond_bandwidth: f64,
     stages: Vec<Stage>,

@@ -31,13 +31,13 @@ pub struct ConcreteLaw {
 /// Path-dependent state of a concrete spring. Besides `d_cmax` it caches the
 /// unloading line through it (stiffness and zero-force point), which changes
 /// only while loading on the envelope, so the common unloaded/reloaded step
-/// costs no division and no power.
+/// costs no division and no power. Nothing else is kept: every field is read
+/// every step, and the envelope force at `d_cmax` is `k_unload (d_cmax −
+/// closing)` should anyone want it.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ConcreteHistory {
     /// Largest compression deformation reached, `d_cmax` (positive) \[m\].
     pub d_cmax: f64,
-    /// Compressive force on the envelope at `d_cmax` \[N\] (positive).
-    pub p_cmax: f64,
     /// Unloading stiffness `K_ced` at `d_cmax` (eq 5) [N/m]; 0 before any compression.
     pub k_unload: f64,
     /// Compression deformation where the unloading line reaches zero force \[m\].
@@ -152,7 +152,6 @@ impl ConcreteLaw {
         let k = self.unloading_stiffness(c);
         *h = ConcreteHistory {
             d_cmax: c,
-            p_cmax: p,
             k_unload: k,
             closing: c - p / k,
         };

@@ -31,7 +31,11 @@ pub enum SpringLaw {
     Unused,
 }
 
-/// History of one spring, for either law.
+/// History of one spring, for either law: the by-spring view for evaluating a
+/// single spring ([`SpringLaw::update`]). A model stores each part only for
+/// the springs whose law has it (`crate::model::SpringSet`), so that a bar
+/// does not carry a concrete history through memory every step, nor a lattice
+/// a steel one.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SpringHistory {
     pub concrete: ConcreteHistory,
@@ -63,29 +67,64 @@ impl SpringLaw {
     ) -> ([f64; 3], f64) {
         if linear {
             let (kn, ks) = self.initial_stiffness();
-            let f = [kn * d[0], ks * d[1], ks * d[2]];
-            let e = 0.5 * (f[0] * d[0] + f[1] * d[1] + f[2] * d[2]);
-            return (f, e);
+            return linear_spring(kn, ks, d);
         }
         match self {
             SpringLaw::Concrete { normal, shear } => {
-                let (fn_, en) = normal.force(d[0], &mut h.concrete, state);
-                if state.is_removed() {
-                    return ([0.0; 3], 0.0);
-                }
-                let cracked = *state == SpringState::Cracked;
-                let (fs, es) = shear.force([d[1], d[2]], fn_, cracked, &mut h.shear);
-                ([fn_, fs[0], fs[1]], en + es)
+                concrete_spring(normal, shear, d, &mut h.concrete, &mut h.shear, state)
             }
             SpringLaw::Steel { normal, shear } => {
-                let (fn_, en) = normal.force(d[0], &mut h.steel, state);
-                if state.is_removed() {
-                    return ([0.0; 3], 0.0);
-                }
-                let (fs, es) = shear.force([d[1], d[2]], fn_, false, &mut h.shear);
-                ([fn_, fs[0], fs[1]], en + es)
+                steel_spring(normal, shear, d, &mut h.steel, &mut h.shear, state)
             }
             SpringLaw::Unused => ([0.0; 3], 0.0),
         }
     }
+}
+
+/// A linear elastic, unbreakable spring of stiffness `kn` (normal) and `ks`
+/// (shear): its force for deformation `d` and the energy stored.
+#[inline]
+pub fn linear_spring(kn: f64, ks: f64, d: [f64; 3]) -> ([f64; 3], f64) {
+    let f = [kn * d[0], ks * d[1], ks * d[2]];
+    let e = 0.5 * (f[0] * d[0] + f[1] * d[1] + f[2] * d[2]);
+    (f, e)
+}
+
+/// A concrete lattice spring: the normal law, then shear capped by
+/// Mohr–Coulomb on that normal force (friction only once cracked). Each
+/// history is passed on its own, so callers may store them apart.
+#[inline]
+pub fn concrete_spring(
+    normal: &ConcreteLaw,
+    shear: &ShearLaw,
+    d: [f64; 3],
+    h: &mut ConcreteHistory,
+    hs: &mut ShearHistory,
+    state: &mut SpringState,
+) -> ([f64; 3], f64) {
+    let (fn_, en) = normal.force(d[0], h, state);
+    if state.is_removed() {
+        return ([0.0; 3], 0.0);
+    }
+    let cracked = *state == SpringState::Cracked;
+    let (fs, es) = shear.force([d[1], d[2]], fn_, cracked, hs);
+    ([fn_, fs[0], fs[1]], en + es)
+}
+
+/// A reinforcement spring: the bar's normal law, then dowel action.
+#[inline]
+pub fn steel_spring(
+    normal: &SteelLaw,
+    shear: &ShearLaw,
+    d: [f64; 3],
+    h: &mut SteelHistory,
+    hs: &mut ShearHistory,
+    state: &mut SpringState,
+) -> ([f64; 3], f64) {
+    let (fn_, en) = normal.force(d[0], h, state);
+    if state.is_removed() {
+        return ([0.0; 3], 0.0);
+    }
+    let (fs, es) = shear.force([d[1], d[2]], fn_, false, hs);
+    ([fn_, fs[0], fs[1]], en + es)
 }

@@ -5,7 +5,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::bond::{SpringHistory, SpringLaw};
+use std::ops::Range;
+
+use crate::bond::{ConcreteHistory, ShearHistory, SpringLaw, SteelHistory};
 use crate::record::{SpringKind, SpringState};
 
 /// All interfaces. Index `i` of every array describes interface `i`.
@@ -44,7 +46,15 @@ impl InterfaceSet {
     }
 }
 
-/// All spring slots (`interfaces.len() * stride`).
+/// All spring slots (`interfaces.len() * stride`), and the springs' histories.
+///
+/// What the bond stage reads and writes every step is kept apart from what
+/// only the model build and the recordings read (position, kind, area, law:
+/// the stage keeps its own compact copy of those), and each law's history is
+/// stored only for the springs of that law: one [`ConcreteHistory`] per
+/// lattice spring, one [`SteelHistory`] per bar, one [`ShearHistory`] per
+/// spring in use, interface by interface in spring order, with no entries for
+/// padding slots.
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct SpringSet {
     pub stride: usize,
@@ -53,12 +63,39 @@ pub struct SpringSet {
     pub kind: Vec<SpringKind>,
     pub area: Vec<f64>,
     pub law: Vec<SpringLaw>,
-    pub history: Vec<SpringHistory>,
     pub state: Vec<SpringState>,
     /// State last reported as an event; differs from `state` right after a change.
     pub reported: Vec<SpringState>,
     /// Last force `[normal, t1, t2]` \[N\].
     pub force: Vec<[f64; 3]>,
+    /// Histories of the concrete springs.
+    pub concrete: Vec<ConcreteHistory>,
+    /// Histories of the bars.
+    pub steel: Vec<SteelHistory>,
+    /// Slip of every spring in use.
+    pub shear: Vec<ShearHistory>,
+    /// Per interface: where its springs' entries start in `concrete`, `steel`
+    /// and `shear`.
+    pub history_start: Vec<HistoryStart>,
+}
+
+/// First entries of one interface's springs in the history arrays of
+/// [`SpringSet`]; its `j`-th concrete spring (in spring order) has the entry
+/// `concrete + j`, its `j`-th bar `steel + j` and its spring `k` the slip
+/// `shear + k`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct HistoryStart {
+    pub concrete: u32,
+    pub steel: u32,
+    pub shear: u32,
+}
+
+/// The ranges of one interface's entries in the history arrays.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct HistoryRanges {
+    pub concrete: Range<usize>,
+    pub steel: Range<usize>,
+    pub shear: Range<usize>,
 }
 
 impl SpringSet {
@@ -69,6 +106,12 @@ impl SpringSet {
     /// Appends one interface's springs, padding to the stride.
     pub fn push_interface(&mut self, springs: &[(SpringKind, [f64; 2], f64, SpringLaw)]) {
         assert!(springs.len() <= self.stride, "stride too small");
+        let index = |n: usize| u32::try_from(n).expect("spring counts fit 32 bits");
+        self.history_start.push(HistoryStart {
+            concrete: index(self.concrete.len()),
+            steel: index(self.steel.len()),
+            shear: index(self.shear.len()),
+        });
         for k in 0..self.stride {
             let (kind, local, area, law) = springs.get(k).copied().unwrap_or((
                 SpringKind::ConcreteShell,
@@ -76,14 +119,114 @@ impl SpringSet {
                 0.0,
                 SpringLaw::Unused,
             ));
+            match law {
+                SpringLaw::Concrete { .. } => self.concrete.push(ConcreteHistory::default()),
+                SpringLaw::Steel { .. } => self.steel.push(SteelHistory::default()),
+                SpringLaw::Unused => {}
+            }
+            if k < springs.len() {
+                self.shear.push(ShearHistory::default());
+            }
             self.local.push(local);
             self.kind.push(kind);
             self.area.push(area);
             self.law.push(law);
-            self.history.push(SpringHistory::default());
             self.state.push(SpringState::Elastic);
             self.reported.push(SpringState::Elastic);
             self.force.push([0.0; 3]);
         }
+    }
+
+    /// The entries of interface `i`'s springs in the history arrays.
+    pub fn history_ranges(&self, i: usize) -> HistoryRanges {
+        let start = self.history_start[i];
+        let end = self
+            .history_start
+            .get(i + 1)
+            .copied()
+            .unwrap_or(HistoryStart {
+                concrete: self.concrete.len() as u32,
+                steel: self.steel.len() as u32,
+                shear: self.shear.len() as u32,
+            });
+        let range = |a: u32, b: u32| a as usize..b as usize;
+        HistoryRanges {
+            concrete: range(start.concrete, end.concrete),
+            steel: range(start.steel, end.steel),
+            shear: range(start.shear, end.shear),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bond::{ConcreteLaw, ShearLaw, SteelLaw};
+
+    /// Interfaces of mixed springs: each law's histories hold exactly that
+    /// law's springs, interface by interface, and none for padding.
+    #[test]
+    fn histories_are_stored_per_law_without_padding() {
+        let shear = ShearLaw {
+            k: 1.0,
+            cohesion: 1.0,
+            friction: 0.0,
+        };
+        let concrete = SpringLaw::Concrete {
+            normal: ConcreteLaw {
+                k0: 1.0,
+                d_ct: 1.0,
+                d_cy: 1.0,
+                d_cu: 2.0,
+                p_cy: 1.0,
+                n: 2.0,
+            },
+            shear,
+        };
+        let steel = SpringLaw::Steel {
+            normal: SteelLaw {
+                k0: 1.0,
+                p_y: 1.0,
+                h: 0.0,
+                d_su: 1.0,
+                buckling: None,
+            },
+            shear,
+        };
+        let c = (SpringKind::ConcreteShell, [0.0; 2], 1.0, concrete);
+        let s = (SpringKind::Steel, [0.0; 2], 1.0, steel);
+        let mut sp = SpringSet {
+            stride: 5,
+            ..Default::default()
+        };
+        sp.push_interface(&[c, s, c, c]);
+        sp.push_interface(&[s, s]);
+        sp.push_interface(&[c, s, c, s, c]);
+        assert_eq!(sp.slots(), 15);
+        assert_eq!(
+            (sp.concrete.len(), sp.steel.len(), sp.shear.len()),
+            (6, 5, 11)
+        );
+        let ranges: Vec<_> = (0..3).map(|i| sp.history_ranges(i)).collect();
+        assert_eq!(
+            ranges,
+            [
+                HistoryRanges {
+                    concrete: 0..3,
+                    steel: 0..1,
+                    shear: 0..4
+                },
+                HistoryRanges {
+                    concrete: 3..3,
+                    steel: 1..3,
+                    shear: 4..6
+                },
+                HistoryRanges {
+                    concrete: 3..6,
+                    steel: 3..5,
+                    shear: 6..11
+                },
+            ]
+        );
     }
 }

@@ -7,7 +7,7 @@
 //! the recorded copy of the model and one frame, times a margin for vectors
 //! growing by doubling and the stages' own arrays.
 
-use crate::bond::{SpringHistory, SpringLaw};
+use crate::bond::{ConcreteHistory, ShearHistory, SpringLaw, SteelHistory};
 use crate::record::{SpringRecord, SpringState};
 use crate::scene::{Division, Scene, SceneError};
 
@@ -40,10 +40,16 @@ fn slot_bytes() -> u64 {
         + 1
         + std::mem::size_of::<f64>()
         + std::mem::size_of::<SpringLaw>()
-        + std::mem::size_of::<SpringHistory>()
         + 2 * std::mem::size_of::<SpringState>()
         + std::mem::size_of::<[f64; 3]>();
     per_slot as u64
+}
+
+/// Bytes per spring in use beyond its slot: its law's history (the larger of
+/// the two laws') and its slip.
+fn history_bytes() -> u64 {
+    let law = std::mem::size_of::<ConcreteHistory>().max(std::mem::size_of::<SteelHistory>());
+    (law + std::mem::size_of::<ShearHistory>()) as u64
 }
 
 /// The sizes of the model `scene` generates, in saturating arithmetic (a
@@ -108,7 +114,8 @@ pub fn estimate(scene: &Scene) -> ModelSize {
     let raw = blocks as f64 * BLOCK_BYTES as f64
         + interfaces as f64 * INTERFACE_BYTES as f64
         + slots as f64 * slot_bytes() as f64
-        + springs as f64 * (std::mem::size_of::<SpringRecord>() + 1) as f64;
+        + springs as f64
+            * (std::mem::size_of::<SpringRecord>() as u64 + 1 + history_bytes()) as f64;
     ModelSize {
         blocks,
         interfaces,

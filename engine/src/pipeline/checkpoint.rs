@@ -32,7 +32,7 @@ use crate::metrics::{Footprint, Tracker};
 use crate::record::Checkpoint;
 
 /// Version of the state layout; a checkpoint of another version is refused.
-pub const STATE_VERSION: u32 = 2;
+pub const STATE_VERSION: u32 = 3;
 
 /// Why a checkpoint cannot be made or taken back.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -11,6 +11,7 @@
 //! trapezoidal work of the bonds), `book_energies` and
 //! `report_changes` (serial, visiting only interfaces whose springs changed).
 
+mod chunks;
 mod kernel;
 mod table;
 
@@ -19,8 +20,9 @@ use rayon::prelude::*;
 
 pub use table::SpringTable;
 
-use crate::bond::SpringLaw;
-use crate::model::{BlockSet, InterfaceSet};
+use crate::bond::{ConcreteHistory, ShearHistory, SpringLaw, SteelHistory};
+use crate::model::interfaces::HistoryStart;
+use crate::model::{BlockSet, InterfaceSet, SpringSet};
 use crate::pipeline::checkpoint::{self, CheckpointError};
 use crate::pipeline::stage::{Stage, StageError};
 use crate::pipeline::world::World;
@@ -30,15 +32,35 @@ use kernel::{Slots, Sums, Terms};
 /// Interfaces per rayon task.
 const CHUNK: usize = 64;
 
-/// Bytes the bond stage moves between memory and the cores per spring slot
-/// and step, counted from the layouts: positions and law index read, history
-/// and state read (written back only on the rare steps that change them), the
-/// force written (and read first: a store to an uncached line fetches it).
-pub fn bytes_per_slot() -> usize {
-    SpringTable::BYTES_PER_SLOT
-        + std::mem::size_of::<crate::bond::SpringHistory>()
-        + std::mem::size_of::<SpringState>()
-        + 2 * std::mem::size_of::<[f64; 3]>()
+/// Bytes the bond stage moves between memory and the cores per spring and
+/// step, counted from the layouts of `springs` on `ifs`. Per spring: its
+/// state (read), its force (written, and read first: a store to an uncached
+/// line fetches it), its slip and its law's history, concrete or steel (read;
+/// written back only on the rare steps that change them). Per interface,
+/// shared by its springs: blocks, anchors, axes, spring count and flag, layout
+/// index and history starts (read) and its result (written and read first).
+/// Not counted: the layouts and laws, a few hundred entries that stay in
+/// cache, and the blocks' poses, each read by the handful of interfaces
+/// around it.
+pub fn bytes_per_spring(springs: &SpringSet, ifs: &InterfaceSet) -> f64 {
+    use std::mem::size_of;
+    let count = springs.shear.len();
+    if count == 0 {
+        return 0.0;
+    }
+    let per_spring =
+        size_of::<SpringState>() + 2 * size_of::<[f64; 3]>() + size_of::<ShearHistory>();
+    let histories = springs.concrete.len() * size_of::<ConcreteHistory>()
+        + springs.steel.len() * size_of::<SteelHistory>();
+    let per_interface = 2 * size_of::<u32>()
+        + 2 * size_of::<Vector3<f64>>()
+        + 2 * size_of::<Matrix3<f64>>()
+        + size_of::<bool>()
+        + size_of::<u32>()
+        + SpringTable::BYTES_PER_INTERFACE
+        + size_of::<HistoryStart>()
+        + 2 * size_of::<Out>();
+    (count * per_spring + histories + ifs.len() * per_interface) as f64 / count as f64
 }
 
 /// Result of one interface for the gather pass.
@@ -93,33 +115,30 @@ impl Bonds {
         let (b, ifs) = (&w.blocks, &w.interfaces);
         let sp = &mut w.springs;
         if !self.table.fits(sp.slots()) {
-            self.table = SpringTable::of(sp, &ifs.l_r);
+            self.table = SpringTable::of(sp, ifs);
         }
         let stride = sp.stride;
         let (linear, beta, table) = (self.linear, self.beta, &self.table);
-        self.out
-            .par_iter_mut()
-            .zip(sp.history.par_chunks_mut(stride))
-            .zip(sp.state.par_chunks_mut(stride))
-            .zip(sp.force.par_chunks_mut(stride))
-            .enumerate()
-            .with_min_len(CHUNK)
-            .for_each(|(i, (((out, history), state), force))| {
-                *out = Out::default();
-                if !ifs.active[i] {
-                    return;
-                }
-                let g = Geometry::of(b, ifs, i);
-                let slots = Slots {
-                    base: i * stride,
-                    count: ifs.spring_count[i] as usize,
-                    history,
-                    state,
-                    force,
-                };
-                let sums = kernel::evaluate(&g.terms, table, slots, linear, beta);
-                *out = g.resultant(&sums);
-            });
+        let (springs, starts) = chunks::Springs::of(sp);
+        let each = |i: usize, out: &mut Out, s: chunks::Springs<'_>| {
+            *out = Out::default();
+            if !ifs.active[i] {
+                return;
+            }
+            let g = Geometry::of(b, ifs, i);
+            let slots = Slots {
+                layout: table.layout[i] as usize * stride,
+                count: ifs.spring_count[i] as usize,
+                state: s.state,
+                force: s.force,
+                concrete: s.concrete,
+                steel: s.steel,
+                shear: s.shear,
+            };
+            let sums = kernel::evaluate(&g.terms, table, slots, linear, beta);
+            *out = g.resultant(&sums);
+        };
+        chunks::for_each_interface(starts, stride, 0, &mut self.out, springs, CHUNK, &each);
     }
 
     /// Adds each block's bond force and torque, and returns the work of the

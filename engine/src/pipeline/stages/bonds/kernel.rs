@@ -5,14 +5,18 @@
 //! over the flat position arrays of [`SpringTable`]: straight-line loops of
 //! multiply-adds on contiguous `f64`s that the compiler turns into packed SIMD
 //! instructions. The laws are then called spring by spring (each law is defined
-//! once, in `crate::bond`, and its steady path is branch-light), and the
-//! resultant is summed in spring order, so the forces are those of the
-//! spring-at-a-time loop bit for bit.
+//! once, in `crate::bond`, and its steady path is branch-light) on the
+//! histories of that law alone, and the resultant is summed in spring order,
+//! so the forces are those of the spring-at-a-time loop bit for bit. A removed
+//! spring costs its state byte: nothing else of it is read.
 
 use nalgebra::Vector3;
 
 use super::table::SpringTable;
-use crate::bond::SpringHistory;
+use crate::bond::{
+    ConcreteHistory, ShearHistory, SpringLaw, SteelHistory, concrete_spring, linear_spring,
+    steel_spring,
+};
 use crate::record::SpringState;
 
 /// Springs per run of the deformation pass.
@@ -45,13 +49,18 @@ pub struct Sums {
     pub changed: bool,
 }
 
-/// Per-interface view of the spring arrays: slots `base..base + count`.
+/// Per-interface view of the spring arrays: its `count` springs' states and
+/// forces (slots), their histories (the interface's entries in each law's
+/// array), and where its layout starts in the table.
 pub struct Slots<'a> {
-    pub base: usize,
+    /// First slot of the interface's layout in [`SpringTable`].
+    pub layout: usize,
     pub count: usize,
-    pub history: &'a mut [SpringHistory],
     pub state: &'a mut [SpringState],
     pub force: &'a mut [[f64; 3]],
+    pub concrete: &'a mut [ConcreteHistory],
+    pub steel: &'a mut [SteelHistory],
+    pub shear: &'a mut [ShearHistory],
 }
 
 /// `a + b y + c z` for each lane, one axis at a time (packed SIMD).
@@ -84,13 +93,13 @@ pub fn evaluate(t: &Terms, table: &SpringTable, s: Slots<'_>, linear: bool, beta
     let mut start = 0;
     while start < s.count {
         let m = LANES.min(s.count - start);
-        let run = s.base + start..s.base + start + m;
+        let run = s.layout + start..s.layout + start + m;
         let (y, z) = (&table.y[run.clone()], &table.z[run.clone()]);
         project(&t.d0, &t.d1, &t.d2, y, z, &mut d);
         if damped {
             project(&t.w0, &t.w1, &t.w2, y, z, &mut r);
         }
-        let laws = &table.law[run];
+        let (laws, entries) = (&table.law[run.clone()], &table.entry[run]);
         for j in 0..m {
             let k = start + j;
             let st = &mut s.state[k];
@@ -98,9 +107,23 @@ pub fn evaluate(t: &Terms, table: &SpringTable, s: Slots<'_>, linear: bool, beta
                 continue;
             }
             let li = laws[j] as usize;
-            let law = &table.laws[li];
             let before = *st;
-            let (f, e) = law.update([d[0][j], d[1][j], d[2][j]], &mut s.history[k], st, linear);
+            let dk = [d[0][j], d[1][j], d[2][j]];
+            let (f, e) = if linear {
+                let (kn, ks) = table.stiffness[li];
+                linear_spring(kn, ks, dk)
+            } else {
+                let h = entries[j] as usize;
+                match &table.laws[li] {
+                    SpringLaw::Concrete { normal, shear } => {
+                        concrete_spring(normal, shear, dk, &mut s.concrete[h], &mut s.shear[k], st)
+                    }
+                    SpringLaw::Steel { normal, shear } => {
+                        steel_spring(normal, shear, dk, &mut s.steel[h], &mut s.shear[k], st)
+                    }
+                    SpringLaw::Unused => ([0.0; 3], 0.0),
+                }
+            };
             let mut f = Vector3::new(f[0], f[1], f[2]);
             if damped && !st.is_removed() {
                 let rate = Vector3::new(r[0][j], r[1][j], r[2][j]);
@@ -125,16 +148,10 @@ pub fn evaluate(t: &Terms, table: &SpringTable, s: Slots<'_>, linear: bool, beta
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bond::{ShearLaw, SpringLaw, SteelLaw};
+    use crate::bond::{ConcreteLaw, ShearLaw, SpringHistory, SteelLaw};
 
-    /// Eleven linear springs (more than one run of lanes), the fourth removed,
-    /// under a uniform normal opening `δ` and a rotation about t1: the sums are
-    /// `Σ k δ_k (1, y_k, z_k)` over the live springs, and every live spring's
-    /// force is its own.
-    #[test]
-    fn sums_over_runs_of_lanes_skip_removed_springs() {
-        let (kn, ks) = (2.0e8, 5.0e7);
-        let law = SpringLaw::Steel {
+    fn bar(kn: f64, ks: f64) -> SpringLaw {
+        SpringLaw::Steel {
             normal: SteelLaw {
                 k0: kn,
                 p_y: 1e9,
@@ -147,37 +164,75 @@ mod tests {
                 cohesion: 1e9,
                 friction: 0.0,
             },
-        };
-        let n = 11;
-        let ys: Vec<f64> = (0..n).map(|k| 0.1 * k as f64 - 0.5).collect();
-        let zs: Vec<f64> = (0..n).map(|k| 0.05 * (k % 3) as f64).collect();
-        let table = SpringTable {
-            y: ys.clone(),
-            z: zs.clone(),
-            law: vec![0; n],
-            laws: vec![law],
-            stiffness: vec![(kn, ks)],
-        };
-        let (delta, tilt) = (1e-4, 2e-4);
+        }
+    }
+
+    /// A one-layout table of the springs `laws` at `(ys, zs)`.
+    fn table(ys: &[f64], zs: &[f64], laws: &[SpringLaw]) -> SpringTable {
+        let (mut concrete, mut steel) = (0, 0);
+        let entry = laws
+            .iter()
+            .map(|l| {
+                let n = if matches!(l, SpringLaw::Concrete { .. }) {
+                    &mut concrete
+                } else {
+                    &mut steel
+                };
+                *n += 1;
+                *n - 1
+            })
+            .collect();
+        SpringTable {
+            stride: laws.len(),
+            layout: vec![0],
+            y: ys.to_vec(),
+            z: zs.to_vec(),
+            law: (0..laws.len() as u32).collect(),
+            entry,
+            laws: laws.to_vec(),
+            stiffness: laws.iter().map(SpringLaw::initial_stiffness).collect(),
+            slots: laws.len(),
+        }
+    }
+
+    fn terms(d0: [f64; 3], d2: [f64; 3]) -> Terms {
         let zero = Vector3::zeros();
-        let terms = Terms {
-            d0: Vector3::new(delta, 0.0, 0.0),
+        Terms {
+            d0: Vector3::from(d0),
             d1: zero,
-            d2: Vector3::new(tilt, 0.0, 0.0),
+            d2: Vector3::from(d2),
             w0: zero,
             w1: zero,
             w2: zero,
-        };
-        let mut history = vec![SpringHistory::default(); n];
+        }
+    }
+
+    /// Eleven linear springs (more than one run of lanes), the fourth removed,
+    /// under a uniform normal opening `δ` and a rotation about t1: the sums are
+    /// `Σ k δ_k (1, y_k, z_k)` over the live springs, and every live spring's
+    /// force is its own.
+    #[test]
+    fn sums_over_runs_of_lanes_skip_removed_springs() {
+        let (kn, ks) = (2.0e8, 5.0e7);
+        let n = 11;
+        let ys: Vec<f64> = (0..n).map(|k| 0.1 * k as f64 - 0.5).collect();
+        let zs: Vec<f64> = (0..n).map(|k| 0.05 * (k % 3) as f64).collect();
+        let table = table(&ys, &zs, &vec![bar(kn, ks); n]);
+        let (delta, tilt) = (1e-4, 2e-4);
+        let terms = terms([delta, 0.0, 0.0], [tilt, 0.0, 0.0]);
+        let mut steel = vec![SteelHistory::default(); n];
+        let mut shear = vec![ShearHistory::default(); n];
         let mut state = vec![SpringState::Elastic; n];
         state[3] = SpringState::Fractured;
         let mut force = vec![[9.0; 3]; n];
         let slots = Slots {
-            base: 0,
+            layout: 0,
             count: n,
-            history: &mut history,
             state: &mut state,
             force: &mut force,
+            concrete: &mut [],
+            steel: &mut steel,
+            shear: &mut shear,
         };
         let sums = evaluate(&terms, &table, slots, true, 0.0);
         let (mut s0, mut s1, mut s2, mut e) = (0.0, 0.0, 0.0, 0.0);
@@ -199,5 +254,118 @@ mod tests {
         assert!((sums.strain - e).abs() <= 1e-12 * e);
         assert_eq!(sums.dashpot, 0.0);
         assert!(!sums.changed);
+    }
+
+    /// Concrete lattices and bars interleaved, pushed through compression
+    /// past the peak, unloading, opening past cracking and sliding: the
+    /// kernel on the per-law history arrays gives every spring the force,
+    /// state and history of the law evaluated on that spring alone, bit for
+    /// bit, and reports the steps on which states change.
+    #[test]
+    fn per_law_histories_reproduce_the_spring_at_a_time_laws() {
+        let concrete = SpringLaw::Concrete {
+            normal: ConcreteLaw {
+                k0: 6.0e8,
+                d_ct: 3.35e-5,
+                d_cy: 1.0e-3,
+                d_cu: 1.65e-3,
+                p_cy: 2.01e5,
+                n: 1.5,
+            },
+            shear: ShearLaw {
+                k: 2.0e8,
+                cohesion: 2.0e4,
+                friction: 0.6,
+            },
+        };
+        let steel = SpringLaw::Steel {
+            normal: SteelLaw {
+                k0: 1.5e8,
+                p_y: 1.27e5,
+                h: 1.5e6,
+                d_su: 0.05,
+                buckling: None,
+            },
+            shear: ShearLaw {
+                k: 6.0e7,
+                cohesion: 7.3e4,
+                friction: 0.0,
+            },
+        };
+        let laws = [
+            concrete, steel, concrete, concrete, steel, concrete, concrete, concrete, steel,
+            concrete,
+        ];
+        let n = laws.len();
+        let ys: Vec<f64> = (0..n).map(|k| 0.04 * k as f64 - 0.2).collect();
+        let zs: Vec<f64> = (0..n).map(|k| 0.03 * (k % 4) as f64 - 0.045).collect();
+        let table = table(&ys, &zs, &laws);
+        let bars = laws
+            .iter()
+            .filter(|l| matches!(l, SpringLaw::Steel { .. }))
+            .count();
+        let mut concrete_h = vec![ConcreteHistory::default(); n - bars];
+        let mut steel_h = vec![SteelHistory::default(); bars];
+        let mut shear_h = vec![ShearHistory::default(); n];
+        let mut state = vec![SpringState::Elastic; n];
+        let mut force = vec![[0.0; 3]; n];
+        let mut alone = vec![(SpringHistory::default(), SpringState::Elastic); n];
+        // Normal deformation at the centre, its tilt along t2, and a slide.
+        let path = [
+            (-4e-4, 1e-3, 0.0),
+            (-1.2e-3, 2e-3, 1e-4),
+            (-8e-4, 2e-3, 2e-4),
+            (1e-4, 1e-3, 4e-4),
+            (6e-4, -2e-3, 1e-3),
+            (-1.0e-3, 0.0, 2e-3),
+        ];
+        let mut changes = 0;
+        for (step, &(u, tilt, slide)) in path.iter().enumerate() {
+            let t = terms([u, slide, 0.5 * slide], [tilt, 0.0, 0.0]);
+            let slots = Slots {
+                layout: 0,
+                count: n,
+                state: &mut state,
+                force: &mut force,
+                concrete: &mut concrete_h,
+                steel: &mut steel_h,
+                shear: &mut shear_h,
+            };
+            let sums = evaluate(&t, &table, slots, false, 0.0);
+            let (mut c, mut s, mut changed) = (0, 0, false);
+            for k in 0..n {
+                let (h, st) = &mut alone[k];
+                let was = *st;
+                let f = if st.is_removed() {
+                    None
+                } else {
+                    let d = [u + tilt * zs[k], slide, 0.5 * slide];
+                    Some(laws[k].update(d, h, st, false).0)
+                };
+                changed |= *st != was;
+                assert_eq!(state[k], *st, "step {step} spring {k}");
+                if let Some(f) = f {
+                    assert_eq!(force[k], f, "step {step} spring {k}");
+                }
+                assert_eq!(shear_h[k], h.shear, "step {step} spring {k}");
+                if matches!(laws[k], SpringLaw::Concrete { .. }) {
+                    assert_eq!(concrete_h[c], h.concrete, "step {step} spring {k}");
+                    c += 1;
+                } else {
+                    assert_eq!(steel_h[s], h.steel, "step {step} spring {k}");
+                    s += 1;
+                }
+            }
+            assert_eq!(sums.changed, changed, "step {step}");
+            changes += usize::from(changed);
+        }
+        let states: Vec<_> = state.iter().collect();
+        assert!(changes >= 2, "the path changes states: {states:?}");
+        assert!(
+            state.contains(&SpringState::Cracked) && state.contains(&SpringState::Yielded),
+            "{states:?}"
+        );
+        assert!(concrete_h.iter().any(|h| h.d_cmax > 1e-3), "past the peak");
+        assert!(shear_h.iter().any(|h| h.slip != [0.0; 2]), "slid");
     }
 }
