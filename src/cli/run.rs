@@ -263,14 +263,21 @@ pub fn print_header(name: &str, sim: &Simulation) {
     let kinds: Vec<String> = engine::record::MemberKind::ALL
         .iter()
         .filter_map(|&k| {
-            let n = w.blocks.info.iter().filter(|i| i.kind == k).count();
+            let n = w.bodies.blocks.info.iter().filter(|i| i.kind == k).count();
             (n > 0).then(|| format!("{n} {}", k.name()))
         })
         .collect();
-    let springs: u32 = w.interfaces.spring_count.iter().sum();
+    let springs: u32 = w.topology.interfaces.spring_count.iter().sum();
     println!("scene      {name}");
-    println!("blocks     {} ({})", w.blocks.len(), kinds.join(", "));
-    println!("interfaces {}   springs {springs}", w.interfaces.len());
+    println!(
+        "blocks     {} ({})",
+        w.bodies.blocks.len(),
+        kinds.join(", ")
+    );
+    println!(
+        "interfaces {}   springs {springs}",
+        w.topology.interfaces.len()
+    );
     let est = sim.estimate();
     println!(
         "time step  {:.3e} s (critical {:.3e} s{})",
@@ -323,14 +330,14 @@ pub fn print_summary(sim: &Simulation, s: &RunSummary, output: &Path) {
         s.wall_seconds,
         s.steps as f64 / s.wall_seconds.max(1e-9)
     );
-    let springs: u32 = sim.world.interfaces.spring_count.iter().sum();
+    let springs: u32 = sim.world.topology.interfaces.spring_count.iter().sum();
     let updates = springs as f64 * s.steps as f64 / s.wall_seconds.max(1e-9);
     println!("bonds      {:.1} M spring updates/s", updates / 1e6);
     println!(
         "damage     {} springs broken, {} interfaces separated",
         s.broken_springs, s.separations
     );
-    let e = &sim.world.energies;
+    let e = &sim.world.ledger.energies;
     println!(
         "energy     kinetic {:.3e} J, strain {:.3e} J, damage {:.3e} J, damping {:.3e} J, input {:.3e} J",
         e.kinetic,

@@ -129,7 +129,7 @@ pub fn run(n: usize, seconds: f64, sweeps: u32) -> Outcome {
     for k in 0..steps {
         if k + window == steps {
             before = poses(&sim);
-            caps_before = sim.world.contact_totals.cap_hits;
+            caps_before = sim.world.contact.totals.cap_hits;
         }
         sim.step().expect("the debris benchmark stays finite");
     }
@@ -145,15 +145,15 @@ pub fn run(n: usize, seconds: f64, sweeps: u32) -> Outcome {
             &poses(&sim),
             &half,
             w.kinetic_energy(),
-            w.contact_step.asleep,
+            w.contact.step.asleep,
         ),
-        cap_hits: u64::from(w.contact_totals.cap_hits),
-        cap_hits_at_rest: u64::from(w.contact_totals.cap_hits - caps_before),
+        cap_hits: u64::from(w.contact.totals.cap_hits),
+        cap_hits_at_rest: u64::from(w.contact.totals.cap_hits - caps_before),
     }
 }
 
 fn poses(sim: &Simulation) -> Vec<Pose> {
-    let b = &sim.world.blocks;
+    let b = &sim.world.bodies.blocks;
     b.position
         .iter()
         .zip(&b.orientation)

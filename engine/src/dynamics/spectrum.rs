@@ -39,13 +39,13 @@ pub struct Stiffness {
 impl Stiffness {
     /// Assembles the springs of `w` that are alive, at its current pose.
     pub fn of(w: &World) -> Self {
-        let b = &w.blocks;
-        let ifs = &w.interfaces;
-        let sp = &w.springs;
+        let b = &w.bodies.blocks;
+        let ifs = &w.topology.interfaces;
+        let sp = &w.topology.springs;
         let mut dof = vec![None; b.len()];
         let mut n = 0;
         for (i, d) in dof.iter_mut().enumerate() {
-            if !b.kinematic[i] && !w.removed[i] {
+            if !b.kinematic[i] && !w.bodies.removed[i] {
                 *d = Some(n);
                 n += 6;
             }

@@ -25,12 +25,12 @@ fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 
 /// Largest `ω²` of block `blk` with its neighbours fixed, from its live springs.
 fn block_omega2(w: &World, blk: usize) -> f64 {
-    let b = &w.blocks;
-    let ifs = &w.interfaces;
-    let sp = &w.springs;
+    let b = &w.bodies.blocks;
+    let ifs = &w.topology.interfaces;
+    let sp = &w.topology.springs;
     let mut k6 = Matrix6::<f64>::zeros();
     let mut any = false;
-    for &(i, is_a) in w.adjacency.of(blk) {
+    for &(i, is_a) in w.topology.adjacency.of(blk) {
         let i = i as usize;
         if !ifs.active[i] {
             continue;
@@ -90,8 +90,8 @@ pub fn estimate(w: &World, beta: f64) -> StepEstimate {
         critical: f64::INFINITY,
         limiting_block: None,
     };
-    for blk in 0..w.blocks.len() {
-        if w.blocks.kinematic[blk] || w.removed[blk] {
+    for blk in 0..w.bodies.blocks.len() {
+        if w.bodies.blocks.kinematic[blk] || w.bodies.removed[blk] {
             continue;
         }
         let omega2 = 2.0 * block_omega2(w, blk);

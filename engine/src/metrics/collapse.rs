@@ -53,14 +53,14 @@ impl Tracker {
         let collapsed_before = self.collapse_time().is_some();
         let levels = self.levels.get_or_insert_with(|| levels_of(w));
         self.last = sample(w, levels);
-        if w.phase != Phase::Main {
+        if w.params.phase != Phase::Main {
             return;
         }
         if self.storey_failed.len() != levels.lines.len() {
             self.storey_failed = vec![None; levels.lines.len()];
         }
-        self.kinetic.push((w.time, w.kinetic_energy()));
-        for e in &w.events {
+        self.kinetic.push((w.clock.time, w.kinetic_energy()));
+        for e in &w.log.events {
             let broke = matches!(
                 e.cause,
                 EventCause::Removed
@@ -78,10 +78,12 @@ impl Tracker {
         let fall = |i: usize| -relative_displacement(w, i).z;
         for (k, lines) in levels.lines.iter().enumerate() {
             let lost = lines.iter().any(|&(up, down, h)| {
-                !w.removed[up] && !w.removed[down] && fall(up) - fall(down) > STOREY_HEIGHT_LOSS * h
+                !w.bodies.removed[up]
+                    && !w.bodies.removed[down]
+                    && fall(up) - fall(down) > STOREY_HEIGHT_LOSS * h
             });
             if lost {
-                self.storey_failed[k].get_or_insert(w.time);
+                self.storey_failed[k].get_or_insert(w.clock.time);
             }
         }
         let lowest = levels
@@ -90,7 +92,7 @@ impl Tracker {
             .fold(f64::INFINITY, f64::min);
         if lowest.is_finite() && -mean_displacement(w, &levels.roof).z > ROOF_DROP_FRACTION * lowest
         {
-            self.roof_fell.get_or_insert(w.time);
+            self.roof_fell.get_or_insert(w.clock.time);
         }
         // Peaks of the standing frame: what happens once it comes down is debris.
         if !collapsed_before {
@@ -187,10 +189,10 @@ impl CollapseReport {
         storey_failures.sort_by(|a, c| a.1.total_cmp(&c.1));
 
         // Tilt of the columns, mass-weighted.
-        let b = &w.blocks;
+        let b = &w.bodies.blocks;
         let (mut tilt, mut mass) = (0.0, 0.0);
         for i in 0..b.len() {
-            if b.info[i].kind == MemberKind::Column && !w.removed[i] {
+            if b.info[i].kind == MemberKind::Column && !w.bodies.removed[i] {
                 let axis = b.rotation[i].column(2);
                 tilt += b.mass[i] * axis.z.clamp(-1.0, 1.0).acos();
                 mass += b.mass[i];
@@ -213,8 +215,8 @@ impl CollapseReport {
             let line_down = |grid: [u32; 2]| {
                 levels.lines.iter().flatten().any(|&(up, dn, h)| {
                     b.info[up].grid == grid
-                        && !w.removed[up]
-                        && !w.removed[dn]
+                        && !w.bodies.removed[up]
+                        && !w.bodies.removed[dn]
                         && fall(up) - fall(dn) > STOREY_HEIGHT_LOSS * h
                 })
             };

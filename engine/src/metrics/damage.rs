@@ -17,9 +17,9 @@ impl DamageSummary {
     /// Counts the springs in use by their state now (a state is the worst one
     /// a spring has reached).
     pub fn of(w: &World) -> DamageSummary {
-        let (ifs, sp) = (&w.interfaces, &w.springs);
+        let (ifs, sp) = (&w.topology.interfaces, &w.topology.springs);
         let mut d = DamageSummary {
-            separated: w.counters.separations,
+            separated: w.log.counters.separations,
             ..Default::default()
         };
         for i in 0..ifs.len() {
@@ -68,15 +68,19 @@ pub fn place_in(w: &World, i: usize) -> (bool, u32, String) {
     let side = |blk: u32| {
         let blk = blk as usize;
         let rest = w
+            .bodies
             .reference_position
             .get(blk)
             .copied()
-            .unwrap_or(w.blocks.position[blk]);
+            .unwrap_or(w.bodies.blocks.position[blk]);
         Side {
-            kind: w.blocks.info[blk].kind,
-            storey: w.blocks.info[blk].storey,
+            kind: w.bodies.blocks.info[blk].kind,
+            storey: w.bodies.blocks.info[blk].storey,
             z: rest.z,
         }
     };
-    place(side(w.interfaces.block_a[i]), side(w.interfaces.block_b[i]))
+    place(
+        side(w.topology.interfaces.block_a[i]),
+        side(w.topology.interfaces.block_b[i]),
+    )
 }

@@ -18,7 +18,7 @@ pub struct Footprint {
 impl Footprint {
     /// The plan outline of the foundations (the columns' outer faces).
     pub fn of(w: &World) -> Footprint {
-        let b = &w.blocks;
+        let b = &w.bodies.blocks;
         let (mut min, mut max) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
         for i in 0..b.len() {
             if b.info[i].kind == MemberKind::Foundation {
@@ -47,11 +47,14 @@ pub const DEBRIS_DROP: f64 = 0.5;
 /// the ground, or separated from every block it was bonded to. Foundations
 /// and blocks removed by a blast are never debris.
 pub fn is_debris(w: &World, i: usize) -> bool {
-    if w.blocks.kinematic[i] || w.removed[i] {
+    if w.bodies.blocks.kinematic[i] || w.bodies.removed[i] {
         return false;
     }
-    let adj = w.adjacency.of(i);
-    let separated = !adj.is_empty() && adj.iter().all(|&(f, _)| !w.interfaces.active[f as usize]);
+    let adj = w.topology.adjacency.of(i);
+    let separated = !adj.is_empty()
+        && adj
+            .iter()
+            .all(|&(f, _)| !w.topology.interfaces.active[f as usize]);
     separated || -super::response::relative_displacement(w, i).z > DEBRIS_DROP
 }
 
@@ -81,7 +84,7 @@ pub struct DebrisReport {
 
 impl DebrisReport {
     pub fn compute(w: &World, footprint: Footprint) -> DebrisReport {
-        let b = &w.blocks;
+        let b = &w.bodies.blocks;
         let live: Vec<usize> = (0..b.len()).filter(|&i| is_debris(w, i)).collect();
         // Where each block is relative to the ground, which carries the
         // footprint with it.

@@ -10,9 +10,10 @@ use crate::record::ResponseSample;
 
 /// The levels of the world's frame, from its positions at rest.
 pub fn levels_of(w: &World) -> Levels {
-    let b = &w.blocks;
+    let b = &w.bodies.blocks;
     let rest = |i: usize| {
-        w.reference_position
+        w.bodies
+            .reference_position
             .get(i)
             .copied()
             .unwrap_or(b.position[i])
@@ -31,18 +32,19 @@ pub fn levels_of(w: &World) -> Levels {
 /// Displacement of block `i` relative to the ground since t = 0 \[m\].
 pub fn relative_displacement(w: &World, i: usize) -> Vector3<f64> {
     let rest = w
+        .bodies
         .reference_position
         .get(i)
         .copied()
-        .unwrap_or(w.blocks.position[i]);
-    w.blocks.position[i] - rest - w.ground.displacement
+        .unwrap_or(w.bodies.blocks.position[i]);
+    w.bodies.blocks.position[i] - rest - w.ground.displacement
 }
 
 /// Mean displacement relative to the ground of the blocks still in the model.
 pub fn mean_displacement(w: &World, blocks: &[usize]) -> Vector3<f64> {
     let (sum, n) = blocks
         .iter()
-        .filter(|&&i| !w.removed[i])
+        .filter(|&&i| !w.bodies.removed[i])
         .fold((Vector3::zeros(), 0usize), |(s, n), &i| {
             (s + relative_displacement(w, i), n + 1)
         });
@@ -53,7 +55,11 @@ pub fn mean_displacement(w: &World, blocks: &[usize]) -> Vector3<f64> {
 /// spring forces `[normal, t1, t2]` taken back through the interface frame the
 /// bond stage used.
 pub fn interface_force_on_a(w: &World, i: usize) -> Vector3<f64> {
-    let (b, ifs, sp) = (&w.blocks, &w.interfaces, &w.springs);
+    let (b, ifs, sp) = (
+        &w.bodies.blocks,
+        &w.topology.interfaces,
+        &w.topology.springs,
+    );
     let (ia, ib) = (ifs.block_a[i] as usize, ifs.block_b[i] as usize);
     let axa = b.rotation[ia] * ifs.axes_a[i];
     let axb = b.rotation[ib] * ifs.axes_b[i];
@@ -73,7 +79,7 @@ pub fn interface_force_on_a(w: &World, i: usize) -> Vector3<f64> {
 /// Force of the foundations on the structure \[N\], summed over the active
 /// interfaces between a kinematic and a dynamic block.
 pub fn base_reaction(w: &World) -> Vector3<f64> {
-    let (b, ifs) = (&w.blocks, &w.interfaces);
+    let (b, ifs) = (&w.bodies.blocks, &w.topology.interfaces);
     let mut r = Vector3::zeros();
     for i in 0..ifs.len() {
         if !ifs.active[i] {
@@ -109,9 +115,9 @@ pub fn sample(w: &World, levels: &Levels) -> ResponseSample {
         })
         .collect();
     let r = base_reaction(w);
-    let b = &w.blocks;
+    let b = &w.bodies.blocks;
     let (mut force, mut mass) = (Vector3::zeros(), 0.0);
-    for &i in levels.roof.iter().filter(|&&i| !w.removed[i]) {
+    for &i in levels.roof.iter().filter(|&&i| !w.bodies.removed[i]) {
         force += b.force[i];
         mass += b.mass[i];
     }
@@ -122,7 +128,7 @@ pub fn sample(w: &World, levels: &Levels) -> ResponseSample {
     };
     let g = &w.ground;
     ResponseSample {
-        time: w.time,
+        time: w.clock.time,
         floor_displacement,
         drift_ratio,
         base_shear: [-r.x, -r.y],

@@ -70,10 +70,10 @@ fn mechanical(w: &World, e: &Energies, settling: bool) -> f64 {
 /// share of the energy of the highest modes without being an error. A changing
 /// step breaks the invariant, which is what the balance is there to see.
 fn verlet_offset(w: &World) -> f64 {
-    let b = &w.blocks;
-    let h2 = w.dt * w.dt / 8.0;
+    let b = &w.bodies.blocks;
+    let h2 = w.params.dt * w.params.dt / 8.0;
     (0..b.len())
-        .filter(|&i| !b.kinematic[i] && !w.removed[i])
+        .filter(|&i| !b.kinematic[i] && !w.bodies.removed[i])
         .map(|i| {
             let tau = b.rotation[i].transpose() * b.torque[i];
             let rot: f64 = (0..3).map(|k| tau[k] * tau[k] * b.inv_inertia[i][k]).sum();
@@ -87,21 +87,21 @@ fn verlet_offset(w: &World) -> f64 {
 /// them away with what they held; failing springs by their laws, taken as the
 /// bonds' absorbed work minus what they still store (which covers cuts too).
 fn dissipated(w: &World, damage: bool) -> f64 {
-    let e = &w.energies;
+    let e = &w.ledger.energies;
     let lost = e.damping + e.impact + e.friction;
     if damage {
         lost + e.damage()
     } else {
-        lost + w.released_strain
+        lost + w.ledger.released_strain
     }
 }
 
 impl Balance {
     /// Starts the balance at the state of `w` (the start of the run).
     pub fn begin(w: &World, spring_failure: bool) -> Self {
-        let mass: f64 = (0..w.blocks.len())
-            .filter(|&i| !w.blocks.kinematic[i])
-            .map(|i| w.blocks.mass[i])
+        let mass: f64 = (0..w.bodies.blocks.len())
+            .filter(|&i| !w.bodies.blocks.kinematic[i])
+            .map(|i| w.bodies.blocks.mass[i])
             .sum();
         Balance {
             floor: 0.5 * mass * QUIET_SPEED * QUIET_SPEED,
@@ -119,7 +119,7 @@ impl Balance {
 
     /// Absolute error [J] of the balance at the state of `w` (0 at the reference).
     fn absolute(&mut self, w: &World, settling: bool) -> f64 {
-        let e = &w.energies;
+        let e = &w.ledger.energies;
         let now = mechanical(w, e, settling);
         let reference = *self
             .reference
@@ -130,9 +130,9 @@ impl Balance {
     /// Checks the balance at an output instant; returns the relative error
     /// (signed: positive when energy appeared from nowhere).
     pub fn check(&mut self, w: &World) -> f64 {
-        let settling = w.phase == Phase::Settling;
+        let settling = w.params.phase == Phase::Settling;
         let abs = self.absolute(w, settling);
-        let e = &w.energies;
+        let e = &w.ledger.energies;
         let potential = if settling { 0.0 } else { e.potential.abs() };
         let held = e.kinetic + e.strain + potential;
         let reference = self.reference.unwrap_or(0.0).abs();

@@ -32,7 +32,7 @@ use crate::metrics::{Footprint, Tracker};
 use crate::record::Checkpoint;
 
 /// Version of the state layout; a checkpoint of another version is refused.
-pub const STATE_VERSION: u32 = 2;
+pub const STATE_VERSION: u32 = 3;
 
 /// Why a checkpoint cannot be made or taken back.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -179,8 +179,8 @@ impl Simulation {
         })?;
         Ok(Checkpoint {
             slot,
-            time: self.world.time,
-            step: self.world.step,
+            time: self.world.clock.time,
+            step: self.world.clock.step,
             state,
             wall,
             scene_sha256: self.scene_sha256,
@@ -201,9 +201,17 @@ impl Simulation {
             )));
         }
         let (w, now) = (&s.world, &self.world);
-        same_len("blocks", w.blocks.len(), now.blocks.len())?;
-        same_len("interfaces", w.interfaces.len(), now.interfaces.len())?;
-        same_len("spring slots", w.springs.law.len(), now.springs.law.len())?;
+        same_len("blocks", w.bodies.blocks.len(), now.bodies.blocks.len())?;
+        same_len(
+            "interfaces",
+            w.topology.interfaces.len(),
+            now.topology.interfaces.len(),
+        )?;
+        same_len(
+            "spring slots",
+            w.topology.springs.law.len(),
+            now.topology.springs.law.len(),
+        )?;
         let saved: Vec<&str> = s.stages.iter().map(|t| t.name.as_str()).collect();
         if saved != self.stage_names() {
             return Err(CheckpointError::Mismatch(format!(

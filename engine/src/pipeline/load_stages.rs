@@ -114,7 +114,7 @@ impl Sequence {
         if scene.stages.is_empty() {
             return Ok(None);
         }
-        let b = &world.blocks;
+        let b = &world.bodies.blocks;
         let roof = super::stages::pushover::roof(b, scene.frame.storeys.len());
         let mass: f64 = roof.iter().map(|&i| b.mass[i]).sum();
         let roof: Vec<(usize, f64)> = roof.iter().map(|&i| (i, b.mass[i] / mass)).collect();
@@ -142,8 +142,8 @@ impl Sequence {
             loads: vec![0.0; self.stages[0].loads.len()],
             ..Staging::default()
         };
-        self.start(w, 0, w.time);
-        self.set_factors(w, w.time + w.dt);
+        self.start(w, 0, w.clock.time);
+        self.set_factors(w, w.clock.time + w.params.dt);
     }
 
     /// After a step: ends the current stage if it is over, starts the next,
@@ -157,13 +157,13 @@ impl Sequence {
             let record = self.record(w, reason);
             w.staging.ended.push(record);
             if k + 1 < self.stages.len() {
-                self.start(w, k + 1, w.time);
+                self.start(w, k + 1, w.clock.time);
             } else {
                 w.staging.finished = true;
                 return;
             }
         }
-        self.set_factors(w, w.time + w.dt);
+        self.set_factors(w, w.clock.time + w.params.dt);
     }
 
     /// Every stage the run went through; the current one, unless the last
@@ -186,7 +186,7 @@ impl Sequence {
         LoadStageRecord {
             name: self.stages[k].name.clone(),
             start: w.staging.starts[k],
-            end: w.time,
+            end: w.clock.time,
             reason,
         }
     }
@@ -205,7 +205,7 @@ impl Sequence {
         if s.ground_motion {
             st.ground_from = Some(time);
         }
-        w.settling_damping = s.damping;
+        w.params.settling_damping = s.damping;
     }
 
     fn set_factors(&self, w: &mut World, time: f64) {
@@ -229,7 +229,7 @@ impl Sequence {
         let k = w.staging.current;
         let s = &self.stages[k];
         let start = w.staging.starts[k];
-        let (t, dt) = (w.time, w.dt);
+        let (t, dt) = (w.clock.time, w.params.dt);
         let e = &s.end;
         if e.kinetic_below.is_some() || e.kinetic_fraction.is_some() {
             let kinetic = w.kinetic_energy();
@@ -261,12 +261,12 @@ impl Sequence {
     /// Horizontal displacement of the roof's centre of mass from t = 0 over
     /// its height.
     fn drift(&self, w: &World) -> f64 {
-        let b = &w.blocks;
+        let b = &w.bodies.blocks;
         let u: Vector2<f64> = self
             .roof
             .iter()
             .map(|&(i, s)| {
-                let d = b.position[i] - w.reference_position[i];
+                let d = b.position[i] - w.bodies.reference_position[i];
                 Vector2::new(d.x, d.y) * s
             })
             .sum();

@@ -23,7 +23,10 @@ use nalgebra::Vector3;
 
 pub use registry::{EffectId, Slot};
 pub use stage::{Stage, StageError, Timed};
-pub use world::{GroundState, Phase, World};
+pub use world::{
+    Bodies, Changes, Clock, ContactFigures, GroundState, Ledger, Log, Phase, StepContext,
+    StepParams, Topology, World,
+};
 
 use crate::dynamics::timestep::{self, StepEstimate};
 use crate::model::Model;
@@ -106,7 +109,7 @@ impl Simulation {
             ground_motion: None,
         };
         let mut world = World::new(model);
-        world.gravity = scene.gravity();
+        world.params.gravity = scene.gravity();
         let mut setup = registry::Setup {
             scene,
             world: &world,
@@ -153,7 +156,7 @@ impl Simulation {
             stage_records: Vec::new(),
         };
         sim.nominal_dt = sim.choose_step()?;
-        sim.world.dt = sim.nominal_dt;
+        sim.world.params.dt = sim.nominal_dt;
         let settling = sim.settling.map_or(0.0, |s| s.duration);
         run_limits::check(scene, sim.nominal_dt, settling)?;
         Ok(sim)
@@ -200,18 +203,18 @@ impl Simulation {
 
     /// Removes blocks at the current time, as a scheduled `remove` event does.
     fn remove_now(&mut self, blocks: &[u32]) {
-        let n = self.world.blocks.len();
+        let n = self.world.bodies.blocks.len();
         let blocks: Vec<usize> = blocks
             .iter()
             .map(|&b| b as usize)
             .filter(|&b| b < n)
             .collect();
         let event = Scheduled {
-            time: self.world.time,
+            time: self.world.clock.time,
             blocks,
             action: Action::Remove,
         };
-        stages::events::apply(&mut self.world, &event);
+        stages::events::apply(&mut self.world.context(), &event);
     }
 
     /// Hands the sinks a checkpoint every `every_frames` frames (none
@@ -265,11 +268,11 @@ impl Simulation {
         let start_time = self.settling.map_or(0.0, |s| {
             -(clock::settling_steps(s.duration, self.nominal_dt) as f64) * self.nominal_dt
         });
-        self.world.time = start_time;
-        self.world.dt = self.nominal_dt;
+        self.world.clock.time = start_time;
+        self.world.params.dt = self.nominal_dt;
         if let Some(s) = self.settling {
-            self.world.phase = Phase::Settling;
-            self.world.settling_damping = s.damping;
+            self.world.params.phase = Phase::Settling;
+            self.world.params.settling_damping = s.damping;
         }
         self.output.begin(&mut self.world, self.spring_failure);
         if let Some(s) = &self.sequence {
@@ -400,27 +403,27 @@ impl Simulation {
     /// so that every output instant still has its own step.
     fn refresh_step(&mut self) {
         self.steps_since_estimate += 1;
-        if !self.world.topology_changed || self.steps_since_estimate < 100 {
+        if !self.world.changes.topology_changed || self.steps_since_estimate < 100 {
             return;
         }
-        self.world.topology_changed = false;
+        self.world.changes.topology_changed = false;
         self.steps_since_estimate = 0;
         self.estimate = timestep::estimate(&self.world, self.beta);
         if let TimeStep::SafetyFactor(sf) = self.time_step {
             self.nominal_dt = (self.estimate.critical * sf)
                 .min(MAX_STEP)
                 .min(self.output_interval);
-            self.world.dt = self.nominal_dt;
+            self.world.params.dt = self.nominal_dt;
         }
     }
 
     /// One step through every stage; checks the state stays finite.
     pub fn step(&mut self) -> Result<(), StageError> {
         for t in &mut self.stages {
-            t.run(&mut self.world)?;
+            t.run(&mut self.world.context())?;
             if let Some((block, quantity, value)) = non_finite(&self.world) {
                 return Err(StageError::NonFinite {
-                    time: self.world.time,
+                    time: self.world.clock.time,
                     stage: t.stage.name(),
                     block,
                     label: self.world.describe_block(block),
@@ -430,9 +433,9 @@ impl Simulation {
             }
         }
         if let Some(block) = diverged(&self.world) {
-            let velocity = self.world.blocks.velocity[block];
+            let velocity = self.world.bodies.blocks.velocity[block];
             return Err(StageError::Diverged {
-                time: self.world.time,
+                time: self.world.clock.time,
                 block,
                 label: self.world.describe_block(block),
                 speed: velocity.norm(),
@@ -474,15 +477,20 @@ impl Simulation {
                 run.main_started = true;
                 run.schedule = clock::Schedule::new(0.0, self.output_interval);
             }
-            let staged_end = self.world.staging.finished && framed != self.world.time;
-            if run.schedule.due(self.world.time, self.world.dt) || staged_end {
+            let staged_end = self.world.staging.finished && framed != self.world.clock.time;
+            if run
+                .schedule
+                .due(self.world.clock.time, self.world.params.dt)
+                || staged_end
+            {
                 if let Err(e) = self.output_instant(sinks) {
                     break self.status_after_output(&e);
                 }
-                framed = self.world.time;
-                run.schedule.advance(self.world.time, self.world.dt);
+                framed = self.world.clock.time;
+                run.schedule
+                    .advance(self.world.clock.time, self.world.params.dt);
                 run.frames += 1;
-                if let Some(message) = self.output.balance_failure(self.world.time) {
+                if let Some(message) = self.output.balance_failure(self.world.clock.time) {
                     break RunStatus::NonFinite { message };
                 }
                 if let Some(slot) = self.periodic_slot(run.frames)
@@ -492,7 +500,7 @@ impl Simulation {
                 }
             }
             if run.main_started
-                && (clock::reached(self.world.time, self.end_time, self.world.dt)
+                && (clock::reached(self.world.clock.time, self.end_time, self.world.params.dt)
                     || self.world.staging.finished)
             {
                 resumable = true;
@@ -500,11 +508,11 @@ impl Simulation {
             }
             let stop_now = self
                 .stop_at
-                .is_some_and(|t| clock::reached(self.world.time, t, self.world.dt));
+                .is_some_and(|t| clock::reached(self.world.clock.time, t, self.world.params.dt));
             if stop_now || stop.load(Ordering::Relaxed) || self.poll_commands() == Flow::Stop {
                 resumable = true;
                 break RunStatus::Interrupted {
-                    time: self.world.time,
+                    time: self.world.clock.time,
                 };
             }
             run.min_dt = run.min_dt.min(self.nominal_dt);
@@ -528,12 +536,12 @@ impl Simulation {
         let metrics = self.finish_reports();
         let mut summary = RunSummary {
             status,
-            steps: self.world.step,
+            steps: self.world.clock.step,
             wall_seconds: self.wall_before + wall.elapsed().as_secs_f64(),
             time_step: run.min_dt,
-            end_time: self.world.time,
-            broken_springs: self.world.counters.broken_springs,
-            separations: self.world.counters.separations,
+            end_time: self.world.clock.time,
+            broken_springs: self.world.log.counters.broken_springs,
+            separations: self.world.log.counters.separations,
             energy_error: self.output.energy_error(),
             stages: self.timings(),
             metrics,
@@ -588,19 +596,19 @@ impl Simulation {
         let Some(s) = self.settling else {
             return true;
         };
-        let since = self.world.time - start_time;
-        self.world.load_scale = if s.ramp > 0.0 {
+        let since = self.world.clock.time - start_time;
+        self.world.params.load_scale = if s.ramp > 0.0 {
             (since / s.ramp).min(1.0)
         } else {
             1.0
         };
-        if !clock::reached(self.world.time, 0.0, self.world.dt) {
+        if !clock::reached(self.world.clock.time, 0.0, self.world.params.dt) {
             return false;
         }
-        self.world.phase = Phase::Main;
-        self.world.settling_damping = 0.0;
-        self.world.load_scale = 1.0;
-        self.world.time = 0.0;
+        self.world.params.phase = Phase::Main;
+        self.world.params.settling_damping = 0.0;
+        self.world.params.load_scale = 1.0;
+        self.world.clock.time = 0.0;
         self.output.start_main(&mut self.world);
         true
     }
@@ -618,7 +626,7 @@ impl Simulation {
         match e {
             // The live window was closed: the user ended the run.
             StageError::Sink(SinkError::Disconnected) => RunStatus::Interrupted {
-                time: self.world.time,
+                time: self.world.clock.time,
             },
             StageError::Sink(e) => recording_failed(e),
             other => RunStatus::NonFinite {
@@ -659,7 +667,7 @@ impl Simulation {
         self.collapse = Some(collapse);
         metrics.extend(self.capacity().map(|c| c.metrics()).unwrap_or_default());
         if self.has_contacts() {
-            let asleep = self.world.contact_step.asleep as f64;
+            let asleep = self.world.contact.step.asleep as f64;
             metrics.push(("contact_blocks_asleep".into(), asleep));
         }
         metrics
@@ -667,11 +675,11 @@ impl Simulation {
 
     fn progress(&self, start_time: f64, wall: Instant) -> Progress {
         Progress {
-            time: self.world.time,
+            time: self.world.clock.time,
             end_time: self.end_time,
             start_time,
-            steps: self.world.step,
-            broken_springs: self.world.counters.broken_springs,
+            steps: self.world.clock.step,
+            broken_springs: self.world.log.counters.broken_springs,
             wall_seconds: wall.elapsed().as_secs_f64(),
         }
     }
@@ -718,7 +726,8 @@ pub const DIVERGED_SPEED: f64 = 1e4;
 /// The first block faster than [`DIVERGED_SPEED`]; checked once a step (a run
 /// blowing up takes many steps to get there, not one stage).
 fn diverged(w: &World) -> Option<usize> {
-    w.blocks
+    w.bodies
+        .blocks
         .velocity
         .iter()
         .position(|v| v.norm_squared() > DIVERGED_SPEED * DIVERGED_SPEED)
@@ -727,7 +736,7 @@ fn diverged(w: &World) -> Option<usize> {
 /// The first non-finite block quantity: block, what, value; `None` when all
 /// is finite.
 fn non_finite(w: &World) -> Option<(usize, &'static str, Vector3<f64>)> {
-    let b = &w.blocks;
+    let b = &w.bodies.blocks;
     if [
         &b.position,
         &b.velocity,

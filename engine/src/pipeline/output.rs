@@ -21,16 +21,17 @@ pub struct Output {
 
 impl Output {
     pub fn begin(&mut self, w: &mut World, spring_failure: bool) {
-        self.springs_of_block = (0..w.blocks.len())
+        self.springs_of_block = (0..w.bodies.blocks.len())
             .map(|b| {
-                w.adjacency
+                w.topology
+                    .adjacency
                     .of(b)
                     .iter()
-                    .map(|&(i, _)| w.interfaces.spring_count[i as usize])
+                    .map(|&(i, _)| w.topology.interfaces.spring_count[i as usize])
                     .sum()
             })
             .collect();
-        w.reference_position = w.blocks.position.clone();
+        w.bodies.reference_position = w.bodies.blocks.position.clone();
         self.update_energies(w);
         self.balance = Balance::begin(w, spring_failure);
     }
@@ -40,18 +41,18 @@ impl Output {
     pub fn start_main(&mut self, w: &mut World) {
         self.update_energies(w);
         self.balance.hand_over(w);
-        let e = &mut w.energies;
+        let e = &mut w.ledger.energies;
         e.damping = 0.0;
         e.input_work = 0.0;
         e.impact = 0.0;
         e.friction = 0.0;
-        w.reference_position = w.blocks.position.clone();
+        w.bodies.reference_position = w.bodies.blocks.position.clone();
         self.update_energies(w);
     }
 
     fn update_energies(&mut self, w: &mut World) {
-        w.energies.kinetic = w.kinetic_energy();
-        w.energies.potential = w.potential_energy();
+        w.ledger.energies.kinetic = w.kinetic_energy();
+        w.ledger.energies.potential = w.potential_energy();
     }
 
     /// Largest balance error over the run, relative (see `balance`).
@@ -95,29 +96,29 @@ impl Output {
         w: &mut World,
         sinks: &mut [Box<dyn FrameSink>],
     ) -> Result<(), SinkError> {
-        if !w.events.is_empty() {
+        if !w.log.events.is_empty() {
             for s in sinks.iter_mut() {
-                s.events(&w.events)?;
+                s.events(&w.log.events)?;
             }
-            w.events.clear();
+            w.log.events.clear();
         }
         Ok(())
     }
 
     fn frame(&self, w: &World) -> Frame {
-        let b = &w.blocks;
-        let ifs = &w.interfaces;
-        let sp = &w.springs;
+        let b = &w.bodies.blocks;
+        let ifs = &w.topology.interfaces;
+        let sp = &w.topology.springs;
         let n = b.len();
         let mut block_damage = vec![0.0f32; n];
         let mut block_state = vec![BlockState::Intact as u8; n];
         for blk in 0..n {
-            if w.removed[blk] {
+            if w.bodies.removed[blk] {
                 block_state[blk] = BlockState::Removed as u8;
                 block_damage[blk] = 1.0;
                 continue;
             }
-            let adj = w.adjacency.of(blk);
+            let adj = w.topology.adjacency.of(blk);
             let mut alive = 0u32;
             let mut worst = SpringState::Elastic;
             let mut any_active = false;
@@ -152,16 +153,16 @@ impl Output {
                 spring_states.push(sp.state[i * sp.stride + k] as u8);
             }
         }
-        let counters = w.counters;
+        let counters = w.log.counters;
         Frame {
-            time: w.time,
+            time: w.clock.time,
             positions: b.position.iter().map(|p| [p.x, p.y, p.z]).collect(),
             orientations: b.orientation.iter().map(|q| [q.i, q.j, q.k, q.w]).collect(),
             velocities: b.velocity.iter().map(|v| [v.x, v.y, v.z]).collect(),
             block_damage,
             block_state,
             spring_states,
-            energies: w.energies,
+            energies: w.ledger.energies,
             counters,
             balance_error: 0.0,
         }

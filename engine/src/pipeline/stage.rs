@@ -7,7 +7,7 @@ use super::checkpoint::CheckpointError;
 use nalgebra::Vector3;
 
 use super::registry::{EffectId, Slot};
-use super::world::World;
+use super::world::StepContext;
 use crate::record::{SinkError, StageTiming};
 
 /// Why a step failed; the simulation stops with it.
@@ -55,7 +55,9 @@ pub trait Stage: Send {
     fn timing_name(&self) -> &'static str {
         self.name()
     }
-    fn run(&mut self, world: &mut World) -> Result<(), StageError>;
+    /// One step of the effect, on the parts of the world `ctx` lends (see
+    /// [`StepContext`]: the step parameters read-only, each part apart).
+    fn run(&mut self, ctx: &mut StepContext<'_>) -> Result<(), StageError>;
     /// What the stage carries from one step to the next, encoded for a
     /// checkpoint (`pipeline::checkpoint::encode`). A stage that keeps only
     /// its configuration and scratch memory rebuilt every step keeps the
@@ -97,9 +99,9 @@ impl Timed {
         }
     }
 
-    pub fn run(&mut self, world: &mut World) -> Result<(), StageError> {
+    pub fn run(&mut self, ctx: &mut StepContext<'_>) -> Result<(), StageError> {
         let t0 = Instant::now();
-        let r = self.stage.run(world);
+        let r = self.stage.run(ctx);
         self.elapsed += t0.elapsed();
         self.calls += 1;
         r

@@ -133,7 +133,7 @@ pub fn deflection(s: &Settings) -> Result<(f64, f64, u64), StudyError> {
     let steps = run_to_end(NAME, &mut sim)?;
     let top = s.blocks_per_member as usize; // block 0 is the foundation
     let x0 = sim.header().model.initial_positions[top][0];
-    let got = sim.world.blocks.position[top].x - x0;
+    let got = sim.world.bodies.blocks.position[top].x - x0;
     Ok((
         expected_deflection(s.blocks_per_member) * 1e3,
         got * 1e3,
@@ -153,12 +153,12 @@ pub fn period(s: &Settings) -> Result<(f64, f64, u64), StudyError> {
     // (last offset, last time, crossing times)
     let state = Arc::new(Mutex::new((0.0f64, 0.0f64, Vec::<f64>::new())));
     probe(&mut sim, &state, move |w, (last, t_last, crossings)| {
-        let x = w.blocks.position[top].x - x0;
+        let x = w.bodies.blocks.position[top].x - x0;
         if *last > 0.0 && x <= 0.0 {
-            crossings.push(*t_last + (w.time - *t_last) * *last / (*last - x));
+            crossings.push(*t_last + (w.clock.time - *t_last) * *last / (*last - x));
         }
         *last = x;
-        *t_last = w.time;
+        *t_last = w.clock.time;
     });
     let steps = run_to_end(NAME, &mut sim)?;
     let c = &state.lock().unwrap().2;

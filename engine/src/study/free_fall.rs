@@ -66,17 +66,17 @@ pub fn run(s: &Settings) -> Result<(f64, f64, u64), StudyError> {
     let mut sim = build(NAME, &scene(s))?;
     let watch = Arc::new(Mutex::new(Watch::default()));
     probe(&mut sim, &watch, |w, st| {
-        if w.phase != Phase::Main {
+        if w.params.phase != Phase::Main {
             return;
         }
-        let b = &w.blocks;
+        let b = &w.bodies.blocks;
         let falling: Vec<usize> = (0..b.len())
-            .filter(|&i| !b.kinematic[i] && !w.removed[i])
+            .filter(|&i| !b.kinematic[i] && !w.bodies.removed[i])
             .collect();
         if st.start.is_none() {
             let low = falling
                 .iter()
-                .map(|&i| lowest_point(w, i))
+                .map(|&i| lowest_point(&w.bodies.blocks, i))
                 .fold(f64::INFINITY, f64::min);
             let mass: f64 = falling.iter().map(|&i| b.mass[i]).sum();
             let v: f64 = falling
@@ -84,10 +84,10 @@ pub fn run(s: &Settings) -> Result<(f64, f64, u64), StudyError> {
                 .map(|&i| -b.velocity[i].z * b.mass[i])
                 .sum::<f64>()
                 / mass;
-            st.start = Some((w.time, low, v));
+            st.start = Some((w.clock.time, low, v));
         }
-        if st.first_impact.is_none() && w.contact_totals.impacts > 0 {
-            st.first_impact = Some(w.time);
+        if st.first_impact.is_none() && w.contact.totals.impacts > 0 {
+            st.first_impact = Some(w.clock.time);
         }
     });
     let steps = run_to_end(NAME, &mut sim)?;

@@ -15,8 +15,9 @@ pub mod sweep;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
+use crate::model::BlockSet;
 use crate::model::Model;
-use crate::pipeline::{Simulation, Stage, StageError, World};
+use crate::pipeline::{Simulation, Stage, StageError, StepContext};
 use crate::record::RunStatus;
 use crate::scene::{self, SceneError};
 
@@ -320,19 +321,19 @@ fn run_to_end(problem: &'static str, sim: &mut Simulation) -> Result<u64, StudyE
     }
 }
 
-/// A stage that hands the world to a closure after every step (inserted after
+/// A stage that hands the step context to a closure after every step (inserted after
 /// the contacts), so a problem can watch its answer form without output frames.
-struct Probe<F: FnMut(&World) + Send> {
+struct Probe<F: FnMut(&StepContext<'_>) + Send> {
     watch: F,
 }
 
-impl<F: FnMut(&World) + Send> Stage for Probe<F> {
+impl<F: FnMut(&StepContext<'_>) + Send> Stage for Probe<F> {
     fn name(&self) -> &'static str {
         "probe"
     }
 
-    fn run(&mut self, world: &mut World) -> Result<(), StageError> {
-        (self.watch)(world);
+    fn run(&mut self, ctx: &mut StepContext<'_>) -> Result<(), StageError> {
+        (self.watch)(ctx);
         Ok(())
     }
 }
@@ -341,20 +342,19 @@ impl<F: FnMut(&World) + Send> Stage for Probe<F> {
 fn probe<T: Send + 'static>(
     sim: &mut Simulation,
     shared: &Arc<Mutex<T>>,
-    mut watch: impl FnMut(&World, &mut T) + Send + 'static,
+    mut watch: impl FnMut(&StepContext<'_>, &mut T) + Send + 'static,
 ) {
     let s = shared.clone();
     sim.insert_stage(
         Box::new(Probe {
-            watch: move |w: &World| watch(w, &mut s.lock().unwrap()),
+            watch: move |w: &StepContext<'_>| watch(w, &mut s.lock().unwrap()),
         }),
         true,
     );
 }
 
 /// Lowest point of block `i` [m] (its lowest corner).
-fn lowest_point(w: &World, i: usize) -> f64 {
-    let b = &w.blocks;
+fn lowest_point(b: &BlockSet, i: usize) -> f64 {
     let r = &b.rotation[i];
     let h = b.half_extents[i];
     let reach: f64 = (0..3).map(|j| (r[(2, j)] * h[j]).abs()).sum();

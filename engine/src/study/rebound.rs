@@ -70,15 +70,15 @@ pub fn run(s: &Settings) -> Result<(f64, f64, u64), StudyError> {
     // (bounced, peak height, came down again)
     let state = Arc::new(Mutex::new((false, f64::NEG_INFINITY, false)));
     probe(&mut sim, &state, move |w, (bounced, peak, done)| {
-        let vz = w.blocks.velocity[top].z;
+        let vz = w.bodies.blocks.velocity[top].z;
         if *done {
             return;
         }
-        if w.contact_totals.impacts > 0 && vz > 0.0 {
+        if w.contact.totals.impacts > 0 && vz > 0.0 {
             *bounced = true;
         }
         if *bounced {
-            *peak = peak.max(lowest_point(w, top));
+            *peak = peak.max(lowest_point(&w.bodies.blocks, top));
             *done = vz < 0.0;
         }
     });

@@ -26,7 +26,7 @@ const DAMPED: &str = "damping = { mass_proportional_per_s = 60.0 }";
 
 fn tip_deflection(placement: &str, refinement: u32) -> f64 {
     let sim = run(build(&scene(placement, refinement, "")));
-    let b = &sim.world.blocks;
+    let b = &sim.world.bodies.blocks;
     let top = (0..b.len())
         .filter(|&i| b.info[i].kind == MemberKind::Column)
         .max()
@@ -85,9 +85,9 @@ fn first_period_matches_timoshenko_estimate() {
     let mut crossings = Vec::new();
     for _ in 0..((0.4 / dt) as usize) {
         sim.step().unwrap();
-        let x = sim.world.blocks.position[top].x - x0;
+        let x = sim.world.bodies.blocks.position[top].x - x0;
         if last > 0.0 && x <= 0.0 {
-            crossings.push(sim.world.time - dt * x / (x - last));
+            crossings.push(sim.world.clock.time - dt * x / (x - last));
         }
         last = x;
     }

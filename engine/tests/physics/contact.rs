@@ -31,7 +31,7 @@ fn flat_drop_rebounds_to_e_squared_of_its_height() {
         let mut peak = f64::NEG_INFINITY;
         for _ in 0..((2.0 * (2.0 * h / G).sqrt() + 1.0) / dt) as usize {
             w.step();
-            let b = &w.w().blocks;
+            let b = &w.w().bodies.blocks;
             let vz = b.velocity[0].z;
             let z = b.position[0].z - half[2];
             if vz > 0.0 {
@@ -53,8 +53,8 @@ fn flat_drop_rebounds_to_e_squared_of_its_height() {
             (peak - expected).abs() < 0.02 * expected,
             "h {h}: peak {peak}, expected {expected}"
         );
-        let t = &w.w().contact_totals;
-        assert!(w.w().blocks.position[0].xy().norm() < 1e-6);
+        let t = &w.w().contact.totals;
+        assert!(w.w().bodies.blocks.position[0].xy().norm() < 1e-6);
         assert!(t.impact_loss > 0.0 && t.cap_hits == 0);
         let lost = t.impact_loss + t.friction_loss - t.correction_work;
         assert!(
@@ -86,9 +86,13 @@ fn corner_drop_matches_the_single_impulse_formula() {
     for _ in 0..2000 {
         let stats = w.step();
         twin.step();
-        let pre = &twin.w().blocks;
+        let pre = &twin.w().bodies.blocks;
         if stats.impacts == 0 {
-            assert_eq!(w.w().blocks.velocity[0], pre.velocity[0], "no contact yet");
+            assert_eq!(
+                w.w().bodies.blocks.velocity[0],
+                pre.velocity[0],
+                "no contact yet"
+            );
             continue;
         }
         assert_eq!(stats.contacts, 1, "a single corner touches");
@@ -119,7 +123,7 @@ fn corner_drop_matches_the_single_impulse_formula() {
         let j = (1.0 + e) * approach / (pre.inv_mass[0] + rn.dot(&(inv_i * rn)));
         let v_expected = pre.velocity[0] + n * j * pre.inv_mass[0];
         let l_expected = pre.angular_momentum[0] + rn * j;
-        let got = &w.w().blocks;
+        let got = &w.w().bodies.blocks;
         assert!((got.velocity[0] - v_expected).norm() < 1e-9 * v_expected.norm().max(1.0));
         assert!((got.angular_momentum[0] - l_expected).norm() < 1e-9 * l_expected.norm().max(1.0));
         assert!(
@@ -140,12 +144,12 @@ fn sliding_block_stops_at_the_friction_distance() {
     let slider = block([0.0, 0.0, half[2]], half).moving(Vector3::new(v0, 0.0, 0.0));
     let mut w = Loose::new(&[slider], true, 1e-3);
     let mut steps = 0;
-    while w.w().blocks.velocity[0].norm() > 1e-9 && steps < 5000 {
+    while w.w().bodies.blocks.velocity[0].norm() > 1e-9 && steps < 5000 {
         w.step();
         steps += 1;
     }
     let expected = v0 * v0 / (2.0 * w.params().ground_friction * G);
-    let b = &w.w().blocks;
+    let b = &w.w().bodies.blocks;
     let got = b.position[0].x;
     assert!(
         (got - expected).abs() < 0.01 * expected,
@@ -154,7 +158,7 @@ fn sliding_block_stops_at_the_friction_distance() {
     assert!((b.position[0].z - half[2]).abs() < 1e-3);
     // The kinetic energy went to friction.
     let ke0 = 0.5 * b.mass[0] * v0 * v0;
-    let lost = w.w().contact_totals.friction_loss;
+    let lost = w.w().contact.totals.friction_loss;
     assert!((lost - ke0).abs() < 0.01 * ke0, "{lost} vs {ke0}");
 }
 
@@ -169,12 +173,12 @@ fn stack_of_ten_rests_without_drift() {
         })
         .collect();
     let mut w = Loose::new(&stack, true, 1e-3);
-    let start = w.w().blocks.position.clone();
+    let start = w.w().bodies.blocks.position.clone();
     let e0 = w.energy();
     for _ in 0..10_000 {
         w.step();
     }
-    let b = &w.w().blocks;
+    let b = &w.w().bodies.blocks;
     for (a, s) in b.position.iter().zip(&start) {
         assert!((a - s).norm() < 1e-3, "drift {}", (a - s).norm());
     }
@@ -222,7 +226,7 @@ fn slab_on_four_corners_does_not_spin() {
             if on_columns && impacts > 1 {
                 break;
             }
-            let spin = w.w().blocks.angular_velocity[slab].norm();
+            let spin = w.w().bodies.blocks.angular_velocity[slab].norm();
             assert!(
                 spin < limit,
                 "slab spins at {spin} rad/s (columns: {on_columns})"
@@ -232,7 +236,7 @@ fn slab_on_four_corners_does_not_spin() {
         if on_columns {
             continue;
         }
-        let b = &w.w().blocks;
+        let b = &w.w().bodies.blocks;
         assert!(b.position[slab].xy().norm() < 1e-5);
         let z = b.position[slab].z - base - 0.1;
         assert!(z.abs() < 1e-3, "slab at {z} (columns: {on_columns})");
@@ -251,13 +255,13 @@ fn fast_block_does_not_tunnel() {
         let mut w = Loose::new(&[slab, bullet], true, 1e-3);
         for _ in 0..300 {
             w.step();
-            let z = w.w().blocks.position[1].z;
+            let z = w.w().bodies.blocks.position[1].z;
             assert!(
                 z > slab_top + 0.15 - 0.05,
                 "block centre at {z}, slab top {slab_top}"
             );
         }
-        assert!(w.w().blocks.velocity[1].z.abs() < 50.0);
+        assert!(w.w().bodies.blocks.velocity[1].z.abs() < 50.0);
     }
 }
 
@@ -294,7 +298,7 @@ fn energy_never_rises_above_the_input() {
         max_e <= e0 + 1e-9 * e0.abs(),
         "energy rose to {max_e} from {e0}"
     );
-    let t = &w.w().contact_totals;
+    let t = &w.w().contact.totals;
     let balance = e + t.impact_loss + t.friction_loss - t.correction_work;
     assert!(
         (balance - e0).abs() < 0.02 * (e0 - e),
@@ -317,13 +321,13 @@ fn moving_ground_drags_a_block_and_books_its_work() {
     let e_start = w.energy();
     w.step();
     let e0 = w.energy();
-    let t0 = w.w().contact_totals;
+    let t0 = w.w().contact.totals;
     for _ in 0..500 {
         w.step();
     }
-    assert!((w.w().blocks.velocity[0].x - 0.5).abs() < 1e-6);
+    assert!((w.w().bodies.blocks.velocity[0].x - 0.5).abs() < 1e-6);
     let gained = w.energy() - e0;
-    let t1 = &w.w().contact_totals;
+    let t1 = &w.w().contact.totals;
     let (boundary, impact, friction, correction) = (
         t1.boundary_work - t0.boundary_work,
         t1.impact_loss - t0.impact_loss,
@@ -352,11 +356,15 @@ fn resting_debris_sleeps_and_wakes_when_hit() {
         s = w.step();
     }
     assert_eq!(s.asleep, 1, "the block on the ground sleeps");
-    let rest = w.w().blocks.position[0];
+    let rest = w.w().bodies.blocks.position[0];
     for _ in 0..400 {
         w.step();
-        assert_eq!(w.w().blocks.position[0], rest, "held exactly while asleep");
-        if w.w().blocks.position[1].z < 1.0 {
+        assert_eq!(
+            w.w().bodies.blocks.position[0],
+            rest,
+            "held exactly while asleep"
+        );
+        if w.w().bodies.blocks.position[1].z < 1.0 {
             break;
         }
     }
@@ -368,7 +376,7 @@ fn resting_debris_sleeps_and_wakes_when_hit() {
     }
     assert!(woke);
     assert_eq!(s.asleep, 2, "both at rest in the end");
-    let b = &w.w().blocks;
+    let b = &w.w().bodies.blocks;
     assert!((b.position[0].z - 0.25).abs() < 1e-3);
     assert!((b.position[1].z - 0.75).abs() < 2e-3, "{}", b.position[1].z);
 }
@@ -384,11 +392,11 @@ fn sleeper_wakes_under_a_new_force() {
     assert_eq!(s.asleep, 1);
     // A horizontal push above friction (0.8 g per unit mass, with μ = 0.6),
     // through the gravity stage.
-    w.sim.world.gravity += Vector3::new(0.8 * G, 0.0, 0.0);
+    w.sim.world.params.gravity += Vector3::new(0.8 * G, 0.0, 0.0);
     for _ in 0..200 {
         s = w.step();
     }
     assert_eq!(s.asleep, 0);
-    let v = w.w().blocks.velocity[0];
+    let v = w.w().bodies.blocks.velocity[0];
     assert!(v.x > 0.1, "it slides: {v:?}");
 }

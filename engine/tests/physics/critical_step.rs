@@ -107,7 +107,7 @@ fn the_per_block_bound_is_never_above_the_true_critical_step() {
         let ratio = estimate / truth;
         table.push(format!(
             "| {name} | {} | {estimate:.3e} | {truth:.3e} | {ratio:.3} |",
-            sim.world.blocks.len()
+            sim.world.bodies.blocks.len()
         ));
         assert!(ratio <= 1.0 + 1e-9, "{name}: {estimate} > {truth}");
         assert!(

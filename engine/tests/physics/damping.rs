@@ -49,15 +49,16 @@ fn mean_fall_acceleration(alpha: f64) -> f64 {
     let sim = common::run(common::build(&storey_removed(alpha)));
     let w = &sim.world;
     let (mut m, mut dz) = (0.0, 0.0);
-    for i in 0..w.blocks.len() {
-        if w.blocks.kinematic[i] || w.removed[i] {
+    for i in 0..w.bodies.blocks.len() {
+        if w.bodies.blocks.kinematic[i] || w.bodies.removed[i] {
             continue;
         }
-        m += w.blocks.mass[i];
-        dz += w.blocks.mass[i] * (w.reference_position[i].z - w.blocks.position[i].z);
+        m += w.bodies.blocks.mass[i];
+        dz += w.bodies.blocks.mass[i]
+            * (w.bodies.reference_position[i].z - w.bodies.blocks.position[i].z);
     }
     // The run ends at the step nearest its end time (the step is never cut).
-    let t = w.time;
+    let t = w.clock.time;
     assert!(
         (t - 0.4).abs() <= 0.5 * sim.time_step() + 1e-12,
         "ran to {t}"
@@ -108,27 +109,28 @@ column_section = "column"
     // Initial velocity in the static deflected shape of a tip load, close to
     // the first mode: v(z) ∝ z² (3L − z).
     let l = 4.0;
-    let top = (0..sim.world.blocks.len())
+    let top = (0..sim.world.bodies.blocks.len())
         .max_by(|&a, &b| {
-            sim.world.blocks.position[a]
+            sim.world.bodies.blocks.position[a]
                 .z
-                .total_cmp(&sim.world.blocks.position[b].z)
+                .total_cmp(&sim.world.bodies.blocks.position[b].z)
         })
         .unwrap();
-    for i in 0..sim.world.blocks.len() {
-        if !sim.world.blocks.kinematic[i] {
-            let z = sim.world.blocks.position[i].z;
-            sim.world.blocks.velocity[i].x = 0.05 * z * z * (3.0 * l - z) / (2.0 * l * l * l);
+    for i in 0..sim.world.bodies.blocks.len() {
+        if !sim.world.bodies.blocks.kinematic[i] {
+            let z = sim.world.bodies.blocks.position[i].z;
+            sim.world.bodies.blocks.velocity[i].x =
+                0.05 * z * z * (3.0 * l - z) / (2.0 * l * l * l);
         }
     }
-    let x0 = sim.world.blocks.position[top].x;
+    let x0 = sim.world.bodies.blocks.position[top].x;
     let (mut prev, mut rising) = (0.0, true);
     let mut peaks: Vec<(f64, f64)> = Vec::new();
-    while sim.world.time < 1.0 {
+    while sim.world.clock.time < 1.0 {
         sim.step().unwrap();
-        let x = sim.world.blocks.position[top].x - x0;
+        let x = sim.world.bodies.blocks.position[top].x - x0;
         if rising && x < prev && prev > 0.0 {
-            peaks.push((sim.world.time, prev));
+            peaks.push((sim.world.clock.time, prev));
         }
         rising = x >= prev;
         prev = x;

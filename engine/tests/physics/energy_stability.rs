@@ -52,7 +52,7 @@ fn first_mode_impulses() -> String {
 }
 
 fn energy(sim: &engine::pipeline::Simulation) -> f64 {
-    sim.world.kinetic_energy() + sim.world.energies.strain
+    sim.world.kinetic_energy() + sim.world.ledger.energies.strain
 }
 
 #[test]
@@ -69,7 +69,7 @@ fn undamped_free_vibration_conserves_energy_within_1_percent_over_10000_steps() 
     println!("worst relative energy error over 10 000 steps: {worst:.2e}");
     assert!(worst < 0.01, "{worst}");
     // The bond work booked at block level matches the stored strain energy.
-    let e = &sim.world.energies;
+    let e = &sim.world.ledger.energies;
     assert!((e.bond_work - e.strain).abs() < 0.01 * e0, "{e:?}");
 }
 

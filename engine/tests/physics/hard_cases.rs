@@ -36,7 +36,7 @@ fn impact_at_50_m_per_s_rebounds_at_e_and_does_not_tunnel() {
         s.step();
         assert!(s.lowest(0) > -0.25 * 0.25, "tunnelled: {}", s.lowest(0));
         assert!(s.energy() <= s.ceiling(e0), "energy rose");
-        let vz = s.w().blocks.velocity[0].z;
+        let vz = s.w().bodies.blocks.velocity[0].z;
         if after.is_none() && vz > 0.0 {
             after = Some(vz);
         }
@@ -49,7 +49,7 @@ fn impact_at_50_m_per_s_rebounds_at_e_and_does_not_tunnel() {
     );
     assert!((up - e * 50.0).abs() < 0.05 * e * 50.0, "{up}");
     assert!(
-        s.w().blocks.angular_velocity[0].norm() < 1e-6,
+        s.w().bodies.blocks.angular_velocity[0].norm() < 1e-6,
         "flat: no spin"
     );
 }
@@ -69,10 +69,10 @@ fn slab_landing_flat_on_four_corners_does_not_spin() {
     let mut max_spin: f64 = 0.0;
     for _ in 0..2000 {
         s.step();
-        max_spin = max_spin.max(s.w().blocks.angular_velocity[slab].norm());
+        max_spin = max_spin.max(s.w().bodies.blocks.angular_velocity[slab].norm());
         assert!(s.energy() <= s.ceiling(e0));
     }
-    let b = &s.w().blocks;
+    let b = &s.w().bodies.blocks;
     println!("slab on four posts: largest spin {max_spin:.2e} rad/s");
     // Corner speed from spin below 1e-4 of the 3.1 m/s impact speed.
     assert!(max_spin < 1e-4 * 3.1 / 2.3, "spin {max_spin}");
@@ -93,7 +93,7 @@ fn stack_of_20_rests_without_drift() {
         })
         .collect();
     let mut s = Loose::new(&stack, true, 1e-3);
-    let start = s.w().blocks.position.clone();
+    let start = s.w().bodies.blocks.position.clone();
     let e0 = s.energy();
     for _ in 0..5000 {
         s.step();
@@ -101,6 +101,7 @@ fn stack_of_20_rests_without_drift() {
     }
     let drift = s
         .w()
+        .bodies
         .blocks
         .position
         .iter()
@@ -110,7 +111,7 @@ fn stack_of_20_rests_without_drift() {
     println!("stack of 20: largest drift {drift:.2e} m");
     assert!(drift < 1e-3, "drift {drift}");
     for i in 0..20 {
-        assert!(s.w().blocks.angular_velocity[i].norm() < 1e-4);
+        assert!(s.w().bodies.blocks.angular_velocity[i].norm() < 1e-4);
     }
 }
 
@@ -127,7 +128,7 @@ fn block_spinning_at_100_rad_per_s_keeps_momentum_and_energy() {
         let omega = axis.normalize() * 100.0;
         let spinner = block([0.0, 0.0, 10.0], [0.6, 0.35, 0.15]).spinning(omega);
         let mut s = Loose::new(&[spinner], false, 1e-3);
-        let b = &s.w().blocks;
+        let b = &s.w().bodies.blocks;
         let l0 = b.angular_momentum[0];
         assert!(
             (l0 - Vector3::from_fn(|r, _| b.inertia[0][r] * omega[r])).norm() < 1e-12 * l0.norm()
@@ -140,7 +141,7 @@ fn block_spinning_at_100_rad_per_s_keeps_momentum_and_energy() {
             lo = lo.min(e);
             hi = hi.max(e);
         }
-        let b = &s.w().blocks;
+        let b = &s.w().bodies.blocks;
         let dl = (b.angular_momentum[0] - l0).norm() / l0.norm();
         println!(
             "spin about the {label} axis: energy within [{:+.2e}, {:+.2e}] of the start, |ΔL|/L = {dl:.1e}",
@@ -179,14 +180,18 @@ fn near_parallel_edge_edge_contact_stays_stable() {
     let e0 = s.energy();
     for _ in 0..4000 {
         s.step();
-        assert!(s.energy() <= s.ceiling(e0), "energy rose at {}", s.w().time);
+        assert!(
+            s.energy() <= s.ceiling(e0),
+            "energy rose at {}",
+            s.w().clock.time
+        );
         assert!(s.lowest(up) > -2e-3, "through the ground");
     }
-    let pen = s.w().contact_totals.max_penetration;
+    let pen = s.w().contact.totals.max_penetration;
     println!(
         "edge on edge: deepest penetration {pen:.2e} m, at rest {:.2e} J, beam at z {:.3}",
         s.w().kinetic_energy(),
-        s.w().blocks.position[up].z
+        s.w().bodies.blocks.position[up].z
     );
     assert!(pen < 0.01, "penetration {pen}");
     // At rest but for velocity Verlet's ½gΔt offset.
@@ -206,7 +211,7 @@ fn debris_pile_of_1000_blocks_settles_to_rest() {
                 layers = 2\nbottom_m = 0.25\nlayer_height_m = 0.45\ntilt_deg = 14.3\n\
                 yaw_deg = 180.0\njitter_m = 0.02\nseed = 11\n";
     let mut s = Loose::from_text(&loose::scene_text(pile, true, 1e-3, ""));
-    assert_eq!(s.w().blocks.len(), 1000);
+    assert_eq!(s.w().bodies.blocks.len(), 1000);
     let e0 = s.energy();
     let mut peak_ke: f64 = 0.0;
     let mut steps = 0;
@@ -215,18 +220,22 @@ fn debris_pile_of_1000_blocks_settles_to_rest() {
         steps += 1;
         let ke = s.w().kinetic_energy();
         peak_ke = peak_ke.max(ke);
-        assert!(s.energy() <= s.ceiling(e0), "energy rose at {}", s.w().time);
+        assert!(
+            s.energy() <= s.ceiling(e0),
+            "energy rose at {}",
+            s.w().clock.time
+        );
         if steps > 100 && ke < 1e-3 * peak_ke {
             break;
         }
     }
     let ke = s.w().kinetic_energy();
-    let sunk = (0..s.w().blocks.len())
+    let sunk = (0..s.w().bodies.blocks.len())
         .map(|i| s.lowest(i))
         .fold(f64::INFINITY, f64::min);
     println!(
         "1000-block pile: rest after {:.2} s, kinetic {ke:.2e} J of peak {peak_ke:.2e} J, lowest point {sunk:.2e} m",
-        s.w().time
+        s.w().clock.time
     );
     assert!(ke <= 1e-3 * peak_ke, "still moving: {ke} of {peak_ke}");
     assert!(sunk > -5e-3, "sank into the ground: {sunk}");
@@ -297,7 +306,7 @@ fn bonded_body_falling_whole_lands_on_the_ground() {
     assert_eq!(summary.status, RunStatus::Completed);
     assert_eq!(summary.separations, 0);
     let w = &sim.world;
-    let sunk = (0..w.blocks.len())
+    let sunk = (0..w.bodies.blocks.len())
         .map(|i| loose::lowest(w, i))
         .fold(f64::MAX, f64::min);
     println!(
@@ -325,9 +334,9 @@ fn a_block_at_an_unphysical_speed_stops_the_run_naming_it() {
         "{message}"
     );
     assert!(
-        sim.world.time < 0.11,
+        sim.world.clock.time < 0.11,
         "stopped at once, not at {}",
-        sim.world.time
+        sim.world.clock.time
     );
 }
 
@@ -352,7 +361,7 @@ fn heavy_top(text: &str, ratio: f64) -> Simulation {
 fn mass_ratio_1000_between_bonded_neighbours() {
     let mut sim = heavy_top(&cantilever("", true, 0.5), 1000.0);
     let weight = {
-        let b = &sim.world.blocks;
+        let b = &sim.world.bodies.blocks;
         (0..b.len())
             .filter(|&i| !b.kinematic[i])
             .map(|i| b.mass[i])
@@ -361,7 +370,7 @@ fn mass_ratio_1000_between_bonded_neighbours() {
     };
     let summary = sim.run(&mut Vec::new(), &AtomicBool::new(false), &mut |_| {});
     assert_eq!(summary.status, RunStatus::Completed);
-    let b = &sim.world.blocks;
+    let b = &sim.world.bodies.blocks;
     let reaction: f64 = (0..b.len())
         .filter(|&i| b.kinematic[i])
         .map(|i| b.force[i].z)
@@ -378,11 +387,11 @@ fn mass_ratio_1000_between_bonded_neighbours() {
     let swing = "[[events]]\nat_s = 0.0\naction = \"impulse\"\nvelocity_m_s = [0.05, 0.02, 0]\nselect = { blocks = [4] }\n";
     let mut sim = heavy_top(&cantilever(swing, false, 0.5), 1000.0);
     sim.step().unwrap();
-    let e0 = sim.world.kinetic_energy() + sim.world.energies.strain;
+    let e0 = sim.world.kinetic_energy() + sim.world.ledger.energies.strain;
     let mut worst: f64 = 0.0;
     for _ in 0..20_000 {
         sim.step().unwrap();
-        let e = sim.world.kinetic_energy() + sim.world.energies.strain;
+        let e = sim.world.kinetic_energy() + sim.world.ledger.energies.strain;
         worst = worst.max((e - e0).abs() / e0);
     }
     println!("1000:1 mass ratio, free vibration: worst energy error {worst:.2e}");
@@ -426,7 +435,7 @@ beam_section = "beam"
     assert_eq!(sim.time_step(), sim.estimate().critical);
     let p0 = sim.world.potential_energy();
     let energy = |s: &Simulation| {
-        s.world.kinetic_energy() + s.world.energies.strain + s.world.potential_energy() - p0
+        s.world.kinetic_energy() + s.world.ledger.energies.strain + s.world.potential_energy() - p0
     };
     let mut scale: f64 = 0.0;
     let mut worst = [0.0f64; 2];

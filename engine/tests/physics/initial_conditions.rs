@@ -40,7 +40,10 @@ fn tip_history(sim: &mut Simulation, seconds: f64) -> Vec<(f64, f64)> {
     (0..(seconds / dt) as usize)
         .map(|_| {
             sim.step().unwrap();
-            (sim.world.time, sim.world.blocks.position[top].x - x0)
+            (
+                sim.world.clock.time,
+                sim.world.bodies.blocks.position[top].x - x0,
+            )
         })
         .collect()
 }
@@ -190,7 +193,7 @@ angular_velocity_rad_s = [0.3, 0.0, 2.0]
         .replace(&format!("blocks_per_column = {N}"), "blocks_per_column = 1");
     let mut sim = build(&text);
     let blk = 1;
-    let b = &sim.world.blocks;
+    let b = &sim.world.bodies.blocks;
     let (x0, r0) = (b.position[blk], b.rotation[blk]);
     let inertia = r0 * nalgebra::Matrix3::from_diagonal(&b.inertia[blk]) * r0.transpose();
     let omega = nalgebra::Vector3::new(0.3, 0.0, 2.0);
@@ -200,8 +203,8 @@ angular_velocity_rad_s = [0.3, 0.0, 2.0]
     let stop = std::sync::atomic::AtomicBool::new(false);
     let summary = sim.run(&mut Vec::new(), &stop, &mut |_| {});
     assert_eq!(summary.status, RunStatus::Completed, "{summary:?}");
-    let b = &sim.world.blocks;
-    let t = sim.world.time;
+    let b = &sim.world.bodies.blocks;
+    let t = sim.world.clock.time;
     println!(
         "after {t:.3} s: velocity {:?}, angular momentum {:?} (initial {l0:?}), energy error {:.2e}",
         b.velocity[blk], b.angular_momentum[blk], summary.energy_error
@@ -209,7 +212,7 @@ angular_velocity_rad_s = [0.3, 0.0, 2.0]
     assert!((b.velocity[blk] - v).norm() < 1e-12);
     assert!((b.angular_momentum[blk] - l0).norm() < 1e-9 * l0.norm());
     assert!((b.position[blk] - (x0 + v * t)).norm() < 1e-9);
-    assert!((sim.world.block_kinetic(blk) / kinetic - 1.0).abs() < 1e-6);
+    assert!((sim.world.bodies.block_kinetic(blk) / kinetic - 1.0).abs() < 1e-6);
     // The spin's energy is put in, not created: the balance closes.
     assert!(
         summary.energy_error.abs() < 1e-6,
@@ -224,7 +227,7 @@ fn the_energy_of_an_initial_displacement_is_booked_as_work_put_in() {
     let stop = std::sync::atomic::AtomicBool::new(false);
     let summary = sim.run(&mut Vec::new(), &stop, &mut |_| {});
     assert_eq!(summary.status, RunStatus::Completed, "{summary:?}");
-    let e = sim.world.energies;
+    let e = sim.world.ledger.energies;
     // Strain energy of the tip deflection: ½ k D² (k of the tip load).
     let p = cantilever::section();
     let a = L - L / N as f64 / 2.0;

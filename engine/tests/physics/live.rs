@@ -88,7 +88,7 @@ fn blocks_removed_live_are_recorded_and_fall() {
         "{removed_events:?}"
     );
     for &b in &column {
-        assert!(sim.world.removed[b as usize]);
+        assert!(sim.world.bodies.removed[b as usize]);
         assert_eq!(last_state[b as usize], BlockState::Removed as u8);
     }
     // Without its left column the beam's left end has nothing under it: it sags.
@@ -103,8 +103,8 @@ fn blocks_removed_live_are_recorded_and_fall() {
         .min_by(|a, b| a.1.1[0].total_cmp(&b.1.1[0]))
         .map(|(i, _)| i)
         .unwrap();
-    let drop =
-        sim.header().model.initial_positions[beam_left][2] - sim.world.blocks.position[beam_left].z;
+    let drop = sim.header().model.initial_positions[beam_left][2]
+        - sim.world.bodies.blocks.position[beam_left].z;
     assert!(drop > 0.01, "left end of the beam dropped only {drop} m");
 }
 
@@ -116,7 +116,7 @@ fn pause_holds_the_run_until_resume() {
     tx.send(LiveCommand::Pause).unwrap();
     let handle = thread::spawn(move || {
         let summary = run(&mut sim, Vec::new());
-        (summary, sim.world.step)
+        (summary, sim.world.clock.step)
     });
     thread::sleep(Duration::from_millis(300));
     // Paused before the first step: still waiting.

@@ -13,7 +13,7 @@ use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 
 use crate::common::{MATERIALS, build};
-use engine::pipeline::{Simulation, Stage, StageError, World};
+use engine::pipeline::{Simulation, Stage, StageError, StepContext};
 use engine::record::{EndReason, FrameSink, LoadStageRecord, Recorder, RunStatus, RunSummary};
 
 /// Column height \[m\] and blocks; the loads act at the top block's centre,
@@ -104,7 +104,7 @@ fn props() -> Props {
 }
 
 fn top(sim: &Simulation) -> usize {
-    let b = &sim.world.blocks;
+    let b = &sim.world.bodies.blocks;
     (0..b.len())
         .filter(|&i| b.info[i].kind == engine::record::MemberKind::Column)
         .max()
@@ -115,7 +115,7 @@ fn top(sim: &Simulation) -> usize {
 fn top_displacement(sim: &Simulation) -> [f64; 3] {
     let i = top(sim);
     let (p, p0) = (
-        sim.world.blocks.position[i],
+        sim.world.bodies.blocks.position[i],
         sim.header().model.initial_positions[i],
     );
     [p.x - p0[0], p.y - p0[1], p.z - p0[2]]
@@ -135,10 +135,10 @@ impl Stage for AtBoundaries {
         "boundary probe"
     }
 
-    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
+    fn run(&mut self, w: &mut StepContext<'_>) -> Result<(), StageError> {
         if w.staging.current > self.seen {
             self.seen = w.staging.current;
-            let d = w.blocks.position[self.top] - self.rest;
+            let d = w.bodies.blocks.position[self.top] - self.rest;
             self.out.lock().unwrap().push([d.x, d.y, d.z]);
         }
         Ok(())
@@ -235,7 +235,7 @@ fn gravity_then_a_lateral_load_matches_beam_theory_and_ends_at_rest() {
     }
     assert_eq!(stages[0].start, 0.0);
     assert_eq!(stages[1].start, stages[0].end);
-    assert!((sim.world.time - stages[1].end).abs() < 1e-12);
+    assert!((sim.world.clock.time - stages[1].end).abs() < 1e-12);
     println!("stages: {stages:?}");
 }
 
@@ -602,7 +602,7 @@ start_s = 0.05
     // `start_s` after that).
     let (sim, _, stages) = staged(&text);
     assert_eq!(stages[1].name, "shake");
-    let t = sim.world.time - stages[1].start - 0.05;
+    let t = sim.world.clock.time - stages[1].start - 0.05;
     let expected = motion.displacement(t);
     println!(
         "ground at {t:.4} s into the record: {:?}, the record {expected:?}",

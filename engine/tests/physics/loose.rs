@@ -120,7 +120,7 @@ impl Loose {
     /// figures of the step.
     pub fn step(&mut self) -> ContactStats {
         self.sim.step().unwrap_or_else(|e| panic!("{e}"));
-        self.sim.world.contact_step
+        self.sim.world.contact.step
     }
 
     /// Kinetic plus gravitational potential energy (from z = 0 of each
@@ -135,8 +135,8 @@ impl Loose {
     /// end-of-step energy sits up to ½m(gΔt)² above its true value.
     pub fn ceiling(&self, e0: f64) -> f64 {
         let w = self.w();
-        let b = &w.blocks;
-        let g_dt = w.gravity.norm() * w.dt;
+        let b = &w.bodies.blocks;
+        let g_dt = w.params.gravity.norm() * w.params.dt;
         let slack: f64 = (0..b.len())
             .filter(|&i| !b.kinematic[i])
             .map(|i| 0.5 * b.mass[i] * g_dt * g_dt)
@@ -152,7 +152,7 @@ impl Loose {
 
 /// Height of block `i`'s lowest vertex in `w` \[m\].
 pub fn lowest(w: &World, i: usize) -> f64 {
-    let b = &w.blocks;
+    let b = &w.bodies.blocks;
     let reach: f64 = (0..3)
         .map(|j| (b.rotation[i][(2, j)] * b.half_extents[i][j]).abs())
         .sum();

@@ -10,7 +10,7 @@ fn portal_frame_settles_to_static_equilibrium_without_drift() {
     let mut sim = common::build(&portal());
     let stop = std::sync::atomic::AtomicBool::new(false);
     let weight: f64 = {
-        let b = &sim.world.blocks;
+        let b = &sim.world.bodies.blocks;
         (0..b.len())
             .filter(|&i| !b.kinematic[i])
             .map(|i| b.mass[i])
@@ -21,9 +21,9 @@ fn portal_frame_settles_to_static_equilibrium_without_drift() {
     let text = portal().replace("end_time_s = 1.0", "end_time_s = 0.02");
     let mut settled = common::build(&text);
     settled.run(&mut Vec::new(), &stop, &mut |_| {});
-    let pose0 = settled.world.blocks.position.clone();
+    let pose0 = settled.world.bodies.blocks.position.clone();
     sim.run(&mut Vec::new(), &stop, &mut |_| {});
-    let b = &sim.world.blocks;
+    let b = &sim.world.bodies.blocks;
     let drift = (0..b.len())
         .map(|i| (b.position[i] - pose0[i]).norm())
         .fold(0.0, f64::max);
@@ -46,5 +46,5 @@ fn portal_frame_settles_to_static_equilibrium_without_drift() {
         "reaction {reaction} vs weight {weight}"
     );
     assert!(sim.world.kinetic_energy() < 1e-3, "at rest");
-    assert_eq!(sim.world.counters.broken_springs, 0);
+    assert_eq!(sim.world.log.counters.broken_springs, 0);
 }

@@ -8,7 +8,7 @@
 use std::sync::{Arc, Mutex};
 
 use crate::common::build;
-use engine::pipeline::{Stage, StageError, World};
+use engine::pipeline::{Stage, StageError, StepContext};
 use engine::record::{EndReason, RunStatus};
 use engine::scene;
 use engine::study::C30;
@@ -219,10 +219,10 @@ impl Stage for ReactionAtPush {
         "reaction probe"
     }
 
-    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
+    fn run(&mut self, w: &mut StepContext<'_>) -> Result<(), StageError> {
         let mut seen = self.0.lock().unwrap();
         if w.staging.current == 1 && seen.is_none() {
-            let b = &w.blocks;
+            let b = &w.bodies.blocks;
             let down: f64 = (0..b.len())
                 .filter(|&i| b.kinematic[i])
                 .map(|i| b.force[i].z)
@@ -264,7 +264,7 @@ duration_s = 1.0
         .replace("end_time_s = 1.0", "end_time_s = 3.0");
     let mut sim = build(&text);
     let weight: f64 = {
-        let b = &sim.world.blocks;
+        let b = &sim.world.bodies.blocks;
         (0..b.len())
             .filter(|&i| !b.kinematic[i])
             .map(|i| b.mass[i] * scene::G)

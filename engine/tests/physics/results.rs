@@ -70,7 +70,7 @@ fn under_gravity_the_vertical_reaction_is_the_weight() {
     let text = common::portal().replace("end_time_s = 1.0", "end_time_s = 0.1");
     let (sim, samples, frames) = run(&text);
     assert_eq!(samples.len(), frames.len(), "one response row per frame");
-    let b = &sim.world.blocks;
+    let b = &sim.world.bodies.blocks;
     let weight: f64 = (0..b.len())
         .filter(|&i| !b.kinematic[i])
         .map(|i| b.mass[i] * engine::scene::G)

@@ -272,7 +272,7 @@ fn sleeping_debris_resumes_asleep_bit_for_bit() {
     probe.restore(&saved.state, &saved.wall).unwrap();
     probe.step().unwrap();
     assert_eq!(
-        probe.world.contact_step.asleep, 2,
+        probe.world.contact.step.asleep, 2,
         "asleep after the restore"
     );
     assert_eq!(resume(&text, &split, None).status, RunStatus::Completed);

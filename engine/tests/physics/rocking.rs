@@ -11,7 +11,7 @@
 use crate::loose;
 use nalgebra::Vector3;
 
-use engine::pipeline::{GroundState, Stage, StageError, World};
+use engine::pipeline::{GroundState, Stage, StageError, StepContext};
 use engine::scene::G;
 
 /// Horizontal ground acceleration `a` along x from `start` for `length` seconds.
@@ -26,11 +26,11 @@ impl Stage for Pulse {
         "pulse"
     }
 
-    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
-        let t = (w.time - self.start).clamp(0.0, self.length);
-        let tail = (w.time - self.start - self.length).max(0.0);
-        let on = w.time > self.start && w.time < self.start + self.length;
-        w.ground = GroundState {
+    fn run(&mut self, w: &mut StepContext<'_>) -> Result<(), StageError> {
+        let t = (w.clock.time - self.start).clamp(0.0, self.length);
+        let tail = (w.clock.time - self.start - self.length).max(0.0);
+        let on = w.clock.time > self.start && w.clock.time < self.start + self.length;
+        *w.ground = GroundState {
             displacement: Vector3::new(
                 0.5 * self.a * t * t + self.a * self.length * tail,
                 0.0,
@@ -61,7 +61,7 @@ fn housner_minimum() -> f64 {
 fn rock(a: f64) -> (bool, f64, f64) {
     let block = loose::block([0.0, 0.0, HALF[2]], HALF);
     let mut s = loose::Loose::new(&[block], true, 5e-4);
-    s.sim.world.reference_position = s.sim.world.blocks.position.clone();
+    s.sim.world.bodies.reference_position = s.sim.world.bodies.blocks.position.clone();
     // The production step with the pulse setting the ground's state before
     // the force stages (as a ground-motion record does).
     s.sim.insert_stage(
@@ -73,14 +73,14 @@ fn rock(a: f64) -> (bool, f64, f64) {
         false,
     );
     let (mut asleep, mut max_tilt, mut tilt) = (false, 0.0f64, 0.0);
-    while s.w().time < PULSE_START + PULSE_LENGTH + 3.0 {
+    while s.w().clock.time < PULSE_START + PULSE_LENGTH + 3.0 {
         s.step();
         let w = s.w();
-        if w.time < PULSE_START {
-            asleep = w.contact_totals.asleep == 1;
+        if w.clock.time < PULSE_START {
+            asleep = w.contact.totals.asleep == 1;
         }
         // Angle of the block's axis from the vertical.
-        tilt = (w.blocks.rotation[0] * Vector3::z())
+        tilt = (w.bodies.blocks.rotation[0] * Vector3::z())
             .z
             .clamp(-1.0, 1.0)
             .acos();

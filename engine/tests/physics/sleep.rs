@@ -8,7 +8,7 @@ use crate::loose;
 use nalgebra::Vector3;
 
 use crate::loose::{Loose, block};
-use engine::pipeline::{GroundState, Stage, StageError, World};
+use engine::pipeline::{GroundState, Stage, StageError, StepContext, World};
 use engine::scene::G;
 
 const DT: f64 = 1e-3;
@@ -17,9 +17,9 @@ const HALF: [f64; 3] = [0.5, 0.5, 0.25];
 /// The drift velocity of block `i`: its velocity after the next half-kick,
 /// which is what moves it. A sleeper's is exactly zero.
 fn drift(w: &World, i: usize) -> (Vector3<f64>, Vector3<f64>) {
-    let b = &w.blocks;
-    let v = b.velocity[i] + b.force[i] * (0.5 * w.dt * b.inv_mass[i]);
-    let l = b.angular_momentum[i] + b.torque[i] * (0.5 * w.dt);
+    let b = &w.bodies.blocks;
+    let v = b.velocity[i] + b.force[i] * (0.5 * w.params.dt * b.inv_mass[i]);
+    let l = b.angular_momentum[i] + b.torque[i] * (0.5 * w.params.dt);
     (v, l)
 }
 
@@ -45,17 +45,20 @@ fn resting_block_sleeps_after_the_sleep_time_and_stays_exactly_put() {
     }
     let fell = fell.expect("asleep at the sleep time");
     assert!(fell.abs_diff(onset) <= 1, "asleep after {fell} steps");
-    let (x, q) = (w.w().blocks.position[0], w.w().blocks.orientation[0]);
+    let (x, q) = (
+        w.w().bodies.blocks.position[0],
+        w.w().bodies.blocks.orientation[0],
+    );
     for _ in 0..1000 {
         assert_eq!(w.step().asleep, 1);
-        let b = &w.w().blocks;
+        let b = &w.w().bodies.blocks;
         assert_eq!(b.position[0], x, "held exactly");
         assert_eq!(b.orientation[0], q);
         let (v, l) = drift(w.w(), 0);
         assert_eq!((v, l), (Vector3::zeros(), Vector3::zeros()));
     }
     // Asleep, the block is skipped by the solve: no contact points at all.
-    assert_eq!(w.w().contact_step.contacts, 0);
+    assert_eq!(w.w().contact.step.contacts, 0);
 
     let off = "[contact]\nsleep = false\n";
     let mut w = Loose::with(&[block([0.0, 0.0, HALF[2]], HALF)], true, DT, off);
@@ -77,12 +80,12 @@ fn sleeping_stack_stays_exactly_in_place() {
         steps += 1;
         assert!(steps < 2000, "the stack falls asleep");
     }
-    let start = w.w().blocks.position.clone();
+    let start = w.w().bodies.blocks.position.clone();
     let e0 = w.energy();
     for _ in 0..5000 {
         assert_eq!(w.step().asleep, 5);
     }
-    assert_eq!(w.w().blocks.position, start, "no drift while asleep");
+    assert_eq!(w.w().bodies.blocks.position, start, "no drift while asleep");
     assert_eq!(w.energy(), e0);
 }
 
@@ -91,10 +94,10 @@ fn sleeping_stack_stays_exactly_in_place() {
 fn bounce(w: &mut Loose, i: usize, steps: usize, mut each: impl FnMut(&Loose)) -> (f64, f64) {
     let mut approach = 0.0f64;
     for _ in 0..steps {
-        let vz = w.w().blocks.velocity[i].z;
+        let vz = w.w().bodies.blocks.velocity[i].z;
         w.step();
         each(w);
-        let after = w.w().blocks.velocity[i].z;
+        let after = w.w().bodies.blocks.velocity[i].z;
         if vz < -1.0 && after > 0.0 {
             approach = -vz;
             return (approach, after);
@@ -118,7 +121,7 @@ fn dropped_block_wakes_the_sleeping_stack_and_rebounds_at_e_of_its_speed() {
         let contact = format!("[contact]\nsleep = {sleep}\n");
         let mut w = Loose::with(&blocks, true, DT, &contact);
         let mut asleep = Vec::new();
-        let (v, up) = bounce(&mut w, 2, 2000, |w| asleep.push(w.w().contact_step.asleep));
+        let (v, up) = bounce(&mut w, 2, 2000, |w| asleep.push(w.w().contact.step.asleep));
         (w, v, up, asleep)
     };
     let (mut w, v, up, asleep) = rebound(true);
@@ -145,7 +148,7 @@ fn dropped_block_wakes_the_sleeping_stack_and_rebounds_at_e_of_its_speed() {
         asleep = w.step().asleep;
     }
     assert_eq!(asleep, 3, "all at rest again");
-    let b = &w.w().blocks;
+    let b = &w.w().bodies.blocks;
     for k in 0..2 {
         let z = HALF[2] * (2 * k + 1) as f64;
         assert!((b.position[k].z - z).abs() < 2e-3, "{}", b.position[k].z);
@@ -164,24 +167,24 @@ fn blast_velocity_wakes_a_sleeper_that_then_slides_the_friction_distance() {
          select = {{ blocks = [0] }}\n"
     );
     let mut w = Loose::with(&[block([0.0, 0.0, HALF[2]], HALF)], true, DT, &event);
-    while w.w().time < 0.45 {
+    while w.w().clock.time < 0.45 {
         w.step();
     }
-    assert_eq!(w.w().contact_step.asleep, 1);
-    let x0 = w.w().blocks.position[0].x;
+    assert_eq!(w.w().contact.step.asleep, 1);
+    let x0 = w.w().bodies.blocks.position[0].x;
     let mut woke = false;
     for _ in 0..1500 {
         woke |= w.step().asleep == 0;
     }
     assert!(woke);
-    let slid = w.w().blocks.position[0].x - x0;
+    let slid = w.w().bodies.blocks.position[0].x - x0;
     let expected = v0 * v0 / (2.0 * w.params().ground_friction * G);
     assert!(
         (slid - expected).abs() < 0.01 * expected,
         "slid {slid}, expected {expected}"
     );
     assert_eq!(
-        w.w().contact_step.asleep,
+        w.w().contact.step.asleep,
         1,
         "asleep again where it stopped"
     );
@@ -223,10 +226,10 @@ impl Stage for Carry {
         "carry"
     }
 
-    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
-        let t = (w.time - self.start).max(0.0);
-        let on = w.time > self.start;
-        w.ground = GroundState {
+    fn run(&mut self, w: &mut StepContext<'_>) -> Result<(), StageError> {
+        let t = (w.clock.time - self.start).max(0.0);
+        let on = w.clock.time > self.start;
+        *w.ground = GroundState {
             displacement: Vector3::new(self.v * t, 0.0, 0.0),
             velocity: Vector3::new(if on { self.v } else { 0.0 }, 0.0, 0.0),
             acceleration: Vector3::zeros(),
@@ -247,18 +250,18 @@ fn moving_ground_wakes_a_sleeping_stack() {
     // Before the force stages, as a ground-motion record sets the ground.
     w.sim
         .insert_stage(Box::new(Carry { v: 0.5, start: 0.6 }), false);
-    while w.w().time < 0.58 {
+    while w.w().clock.time < 0.58 {
         w.step();
     }
-    assert_eq!(w.w().contact_step.asleep, 2);
-    while w.w().time < 0.62 {
+    assert_eq!(w.w().contact.step.asleep, 2);
+    while w.w().clock.time < 0.62 {
         w.step();
     }
-    while w.w().time < 1.6 {
+    while w.w().clock.time < 1.6 {
         assert_eq!(w.step().asleep, 0, "awake while the ground moves");
     }
     // Carried at the ground's speed after the friction has caught up.
-    let b = &w.w().blocks;
+    let b = &w.w().bodies.blocks;
     for i in 0..2 {
         assert!((b.velocity[i].x - 0.5).abs() < 1e-3, "{:?}", b.velocity[i]);
     }
@@ -278,17 +281,17 @@ fn sleeping_books_the_kinetic_energy_it_takes() {
         steps += 1;
         assert!(steps < 1000);
     }
-    let t = w.w().time;
-    let b = &w.w().blocks;
+    let t = w.w().clock.time;
+    let b = &w.w().bodies.blocks;
     assert!((b.position[0].x - v0 * t).abs() < 0.02 * v0 * t);
     let m = b.mass[0];
-    let taken = w.w().contact_totals.sleep_loss;
+    let taken = w.w().contact.totals.sleep_loss;
     let expected = 0.5 * m * v0 * v0;
     assert!(
         (taken - expected).abs() < 1e-6 * expected,
         "{taken} vs {expected}"
     );
-    let e = &w.w().energies;
+    let e = &w.w().ledger.energies;
     assert!((e.friction - taken).abs() < 1e-12 * expected.max(1.0));
     let lost = e.friction + e.impact;
     // What stays is the resting block's ½gΔt upward at the end of a step

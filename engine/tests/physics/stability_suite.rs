@@ -91,7 +91,7 @@ beam_section = "beam"
 /// energy into the highest modes, whose energy Verlet lets oscillate by a
 /// large share near the stability limit).
 fn sway(probe: &Simulation) -> String {
-    let b = &probe.world.blocks;
+    let b = &probe.world.bodies.blocks;
     let top = b.position.iter().map(|p| p.z).fold(0.0, f64::max);
     (0..b.len())
         .filter(|&i| !b.kinematic[i])
@@ -132,7 +132,7 @@ fn run(mut sim: Simulation) -> (RunSummary, Vec<Frame>) {
 
 /// Kinetic plus strain energy of the world now [J].
 fn energy(sim: &Simulation) -> f64 {
-    sim.world.kinetic_energy() + sim.world.energies.strain
+    sim.world.kinetic_energy() + sim.world.ledger.energies.strain
 }
 
 /// Steps `sim` `steps` times, shortening a step to land on every multiple of
@@ -143,10 +143,10 @@ fn step_through(sim: &mut Simulation, steps: u64, interval: f64, land: bool) -> 
     let mut next = interval;
     let mut peak = [0.0f64; 2];
     for k in 0..steps {
-        let gap = next - sim.world.time;
-        sim.world.dt = if land { nominal.min(gap) } else { nominal };
+        let gap = next - sim.world.clock.time;
+        sim.world.params.dt = if land { nominal.min(gap) } else { nominal };
         sim.step().ok()?;
-        if sim.world.time >= next - 1e-9 * interval {
+        if sim.world.clock.time >= next - 1e-9 * interval {
             next += interval;
         }
         let half = usize::from(k >= steps / 2);

@@ -50,10 +50,10 @@ fn bonds_that_never_break_never_run_the_broad_phase() {
         .replace("end_time_s = 1.0", "end_time_s = 0.3");
     let sim = common::run(common::build(&text));
     assert!(sim.stage_names().contains(&"contacts"));
-    assert_eq!(sim.world.contact_totals.broad_phase_runs, 0);
+    assert_eq!(sim.world.contact.totals.broad_phase_runs, 0);
     // Cut one interface: from then on the broad phase works every step.
     let text = text.replace("end_time_s = 0.3", "end_time_s = 0.1")
         + "\n[[events]]\nat_s = 0.05\naction = \"cut\"\nselect = { kind = \"beam\", blocks = [14] }\n";
     let sim = common::run(common::build(&text));
-    assert!(sim.world.contact_totals.broad_phase_runs > 0);
+    assert!(sim.world.contact.totals.broad_phase_runs > 0);
 }

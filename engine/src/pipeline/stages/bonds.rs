@@ -23,7 +23,7 @@ use crate::bond::SpringLaw;
 use crate::model::{BlockSet, InterfaceSet};
 use crate::pipeline::checkpoint::{self, CheckpointError};
 use crate::pipeline::stage::{Stage, StageError};
-use crate::pipeline::world::World;
+use crate::pipeline::world::StepContext;
 use crate::record::{Event, EventCause, SpringState};
 use kernel::{Slots, Sums, Terms};
 
@@ -89,9 +89,9 @@ impl Bonds {
 
     /// Evaluates every active interface's springs into `out` (parallel over
     /// interfaces; springs write their forces, states and histories in place).
-    fn evaluate_springs(&mut self, w: &mut World) {
-        let (b, ifs) = (&w.blocks, &w.interfaces);
-        let sp = &mut w.springs;
+    fn evaluate_springs(&mut self, w: &mut StepContext<'_>) {
+        let (b, ifs) = (&w.bodies.blocks, &w.topology.interfaces);
+        let sp = &mut w.topology.springs;
         if !self.table.fits(sp.slots()) {
             self.table = SpringTable::of(sp, &ifs.l_r);
         }
@@ -125,10 +125,10 @@ impl Bonds {
     /// Adds each block's bond force and torque, and returns the work of the
     /// bonds on the blocks since the last step (trapezoidal rule) and the part
     /// of it done on foundations, the ground's input.
-    fn gather_onto_blocks(&mut self, w: &mut World) -> (f64, f64) {
+    fn gather_onto_blocks(&mut self, w: &mut StepContext<'_>) -> (f64, f64) {
         let out = &self.out;
-        let adj = &w.adjacency;
-        let b = &mut w.blocks;
+        let adj = &w.topology.adjacency;
+        let b = &mut w.bodies.blocks;
         let started = self.started;
         let sums = b
             .force
@@ -181,16 +181,16 @@ impl Bonds {
 
     /// Books the strain energy held now, the dashpots' loss and the work of
     /// the bonds and of the foundations.
-    fn book_energies(&self, w: &mut World, absorbed: f64, input: f64) {
+    fn book_energies(&self, w: &mut StepContext<'_>, absorbed: f64, input: f64) {
         let (strain, dashpot) = self
             .out
             .iter()
             .fold((0.0, 0.0), |(s, d), o| (s + o.strain, d + o.dashpot));
-        let dissipated = dashpot * w.dt;
-        w.energies.strain = strain;
-        w.energies.bond_work += absorbed - dissipated;
-        w.energies.damping += dissipated;
-        w.energies.input_work += input;
+        let dissipated = dashpot * w.params.dt;
+        w.ledger.energies.strain = strain;
+        w.ledger.energies.bond_work += absorbed - dissipated;
+        w.ledger.energies.damping += dissipated;
+        w.ledger.energies.input_work += input;
     }
 }
 
@@ -296,7 +296,7 @@ impl Stage for Bonds {
         Ok(())
     }
 
-    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
+    fn run(&mut self, w: &mut StepContext<'_>) -> Result<(), StageError> {
         self.evaluate_springs(w);
         let (absorbed, input) = self.gather_onto_blocks(w);
         self.book_energies(w, absorbed, input);
@@ -307,19 +307,19 @@ impl Stage for Bonds {
 
 /// Turns state changes into events and separations (serial; only interfaces
 /// flagged by the parallel pass are visited).
-fn report_changes(w: &mut World, out: &[Out]) {
-    let stride = w.springs.stride;
+fn report_changes(w: &mut StepContext<'_>, out: &[Out]) {
+    let stride = w.topology.springs.stride;
     for (i, o) in out.iter().enumerate() {
         if !o.changed {
             continue;
         }
-        for k in 0..w.interfaces.spring_count[i] as usize {
+        for k in 0..w.topology.interfaces.spring_count[i] as usize {
             let s = i * stride + k;
-            let (now, was) = (w.springs.state[s], w.springs.reported[s]);
+            let (now, was) = (w.topology.springs.state[s], w.topology.springs.reported[s]);
             if now == was {
                 continue;
             }
-            w.springs.reported[s] = now;
+            w.topology.springs.reported[s] = now;
             let cause = match now {
                 SpringState::Cracked => EventCause::Cracked,
                 SpringState::Yielded => EventCause::Yielded,
@@ -327,11 +327,11 @@ fn report_changes(w: &mut World, out: &[Out]) {
                 SpringState::Fractured => EventCause::Fractured,
                 SpringState::Elastic => continue,
             };
-            w.events.push(Event {
-                time: w.time,
+            w.log.events.push(Event {
+                time: w.clock.time,
                 cause,
                 interface: i as u32,
-                spring: w.interfaces.first_spring[i] + k as u32,
+                spring: w.topology.interfaces.first_spring[i] + k as u32,
             });
             if now.is_removed() {
                 remove_spring(w, i);
@@ -341,24 +341,24 @@ fn report_changes(w: &mut World, out: &[Out]) {
 }
 
 /// Books a removed spring; separates the interface when it was the last.
-pub fn remove_spring(w: &mut World, i: usize) {
-    w.counters.broken_springs += 1;
-    w.topology_changed = true;
-    let alive = &mut w.interfaces.alive[i];
+pub fn remove_spring(w: &mut StepContext<'_>, i: usize) {
+    w.log.counters.broken_springs += 1;
+    w.changes.topology_changed = true;
+    let alive = &mut w.topology.interfaces.alive[i];
     *alive = alive.saturating_sub(1);
-    if *alive == 0 && w.interfaces.active[i] {
+    if *alive == 0 && w.topology.interfaces.active[i] {
         separate(w, i, EventCause::Separated);
     }
 }
 
 /// Deletes interface `i`: from now on its blocks meet only through contact.
-pub fn separate(w: &mut World, i: usize, cause: EventCause) {
-    w.interfaces.active[i] = false;
-    w.counters.separations += 1;
-    w.topology_changed = true;
+pub fn separate(w: &mut StepContext<'_>, i: usize, cause: EventCause) {
+    w.topology.interfaces.active[i] = false;
+    w.log.counters.separations += 1;
+    w.changes.topology_changed = true;
     w.changes.separated.push(i as u32);
-    w.events.push(Event {
-        time: w.time,
+    w.log.events.push(Event {
+        time: w.clock.time,
         cause,
         interface: i as u32,
         spring: u32::MAX,
@@ -366,22 +366,23 @@ pub fn separate(w: &mut World, i: usize, cause: EventCause) {
 }
 
 /// Removes every remaining spring of interface `i` at once (blast `cut`/`remove`).
-pub fn cut(w: &mut World, i: usize) {
-    if !w.interfaces.active[i] {
+pub fn cut(w: &mut StepContext<'_>, i: usize) {
+    if !w.topology.interfaces.active[i] {
         return;
     }
-    let stride = w.springs.stride;
-    for k in 0..w.interfaces.spring_count[i] as usize {
+    let stride = w.topology.springs.stride;
+    for k in 0..w.topology.interfaces.spring_count[i] as usize {
         let s = i * stride + k;
-        if !w.springs.state[s].is_removed() {
-            w.released_strain += stored_energy(&w.springs.law[s], w.springs.force[s]);
-            w.springs.state[s] = SpringState::Fractured;
-            w.springs.reported[s] = SpringState::Fractured;
-            w.springs.force[s] = [0.0; 3];
-            w.counters.broken_springs += 1;
+        if !w.topology.springs.state[s].is_removed() {
+            w.ledger.released_strain +=
+                stored_energy(&w.topology.springs.law[s], w.topology.springs.force[s]);
+            w.topology.springs.state[s] = SpringState::Fractured;
+            w.topology.springs.reported[s] = SpringState::Fractured;
+            w.topology.springs.force[s] = [0.0; 3];
+            w.log.counters.broken_springs += 1;
         }
     }
-    w.interfaces.alive[i] = 0;
+    w.topology.interfaces.alive[i] = 0;
     separate(w, i, EventCause::Removed);
 }
 
@@ -417,7 +418,10 @@ pub const EFFECT: crate::pipeline::registry::Effect = crate::pipeline::registry:
 fn build_effect(
     s: &mut crate::pipeline::registry::Setup<'_>,
 ) -> Result<Vec<crate::pipeline::registry::Placed>, crate::scene::SceneError> {
-    let (n_ifaces, n_blocks) = (s.world.interfaces.len(), s.world.blocks.len());
+    let (n_ifaces, n_blocks) = (
+        s.world.topology.interfaces.len(),
+        s.world.bodies.blocks.len(),
+    );
     let fx = &s.scene.effects;
     Ok(if n_ifaces > 0 {
         let stage = Bonds::new(!fx.spring_failure, fx.stiffness_damping, n_ifaces, n_blocks);

@@ -11,7 +11,7 @@ use crate::contact::{ContactParams, ContactSolver, GroundPlane, PairFilter};
 use crate::pipeline::checkpoint::{self, CheckpointError};
 use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
-use crate::pipeline::world::World;
+use crate::pipeline::world::{StepContext, World};
 use crate::scene::ContactSpec;
 
 /// `[effects] contacts = true`, with the `[contact]` parameters. After the
@@ -60,9 +60,9 @@ pub struct Contacts {
 impl Contacts {
     /// The stage for `world`, every active interface a bonded pair.
     pub fn new(world: &World, params: ContactParams, ground_height: f64) -> Self {
-        let n = world.blocks.len();
+        let n = world.bodies.blocks.len();
         let mut filter = PairFilter::new(n);
-        let f = &world.interfaces;
+        let f = &world.topology.interfaces;
         let mut bonded = vec![false; n];
         for i in 0..f.len() {
             if f.active[i] {
@@ -73,7 +73,7 @@ impl Contacts {
             }
         }
         // A block tied to nothing is loose debris from the start.
-        if (0..n).any(|i| !bonded[i] && !world.blocks.kinematic[i]) {
+        if (0..n).any(|i| !bonded[i] && !world.bodies.blocks.kinematic[i]) {
             filter.activate();
         }
         Contacts {
@@ -86,15 +86,15 @@ impl Contacts {
 
 /// Whether some dynamic block has moved, relative to the ground, by more than
 /// its smallest half-extent since the reference positions were taken.
-fn moved_far(w: &World) -> bool {
-    let b = &w.blocks;
-    if w.reference_position.len() != b.len() {
+fn moved_far(w: &StepContext<'_>) -> bool {
+    let b = &w.bodies.blocks;
+    if w.bodies.reference_position.len() != b.len() {
         return false;
     }
     let ground = w.ground.displacement;
     (0..b.len()).any(|i| {
-        !b.kinematic[i] && !w.removed[i] && {
-            let d = b.position[i] - w.reference_position[i] - ground;
+        !b.kinematic[i] && !w.bodies.removed[i] && {
+            let d = b.position[i] - w.bodies.reference_position[i] - ground;
             d.norm() > b.half_extents[i].min()
         }
     })
@@ -119,13 +119,13 @@ impl Stage for Contacts {
         Ok(())
     }
 
-    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
+    fn run(&mut self, w: &mut StepContext<'_>) -> Result<(), StageError> {
         if !self.filter.is_active() && moved_far(w) {
             self.filter.activate();
         }
         for i in w.changes.separated.drain(..) {
             let i = i as usize;
-            let f = &w.interfaces;
+            let f = &w.topology.interfaces;
             self.filter
                 .separate(f.block_a[i] as usize, f.block_b[i] as usize);
         }
@@ -136,18 +136,20 @@ impl Stage for Contacts {
             height: self.ground_height + w.ground.displacement.z,
             velocity: w.ground.velocity,
         };
-        let stats = self.solver.step(&mut w.blocks, &self.filter, &ground, w.dt);
+        let stats = self
+            .solver
+            .step(&mut w.bodies.blocks, &self.filter, &ground, w.params.dt);
         // The position correction lifts penetrating blocks out, mostly where an
         // impact was found after it happened; its small potential energy is booked
         // against the impact loss so the balance closes.
-        w.energies.impact += stats.impact_loss - stats.correction_work;
+        w.ledger.energies.impact += stats.impact_loss - stats.correction_work;
         // What sleeping takes (the last creep of blocks coming to rest) is
         // contact dissipation too.
-        w.energies.friction += stats.friction_loss + stats.sleep_loss;
-        w.energies.input_work += stats.boundary_work;
-        w.counters.contacts = stats.contacts as u32;
-        w.contact_totals.accumulate(&stats);
-        w.contact_step = stats;
+        w.ledger.energies.friction += stats.friction_loss + stats.sleep_loss;
+        w.ledger.energies.input_work += stats.boundary_work;
+        w.log.counters.contacts = stats.contacts as u32;
+        w.contact.totals.accumulate(&stats);
+        w.contact.step = stats;
         Ok(())
     }
 }

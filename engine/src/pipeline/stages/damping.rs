@@ -23,9 +23,10 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::model::InterfaceSet;
 use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
-use crate::pipeline::world::World;
+use crate::pipeline::world::{Bodies, StepContext};
 
 /// `[effects.damping] mass_proportional_per_s`, and the settling damping of
 /// `[settling] damping_per_s` or of a load stage's `damping_per_s`.
@@ -93,12 +94,11 @@ fn find(parent: &mut [u32], mut i: u32) -> u32 {
 impl MassDamping {
     /// Groups the blocks into pieces joined by active interfaces and computes each
     /// piece's rigid-body velocity and spin.
-    fn pieces(&mut self, w: &World) {
-        let b = &w.blocks;
+    fn pieces(&mut self, bodies: &Bodies, ifs: &InterfaceSet) {
+        let b = &bodies.blocks;
         let n = b.len();
         self.parent.clear();
         self.parent.extend(0..n as u32);
-        let ifs = &w.interfaces;
         for i in 0..ifs.len() {
             if !ifs.active[i] {
                 continue;
@@ -117,7 +117,7 @@ impl MassDamping {
             let p = &mut self.pieces[r as usize];
             if b.kinematic[i] {
                 p.grounded = true;
-            } else if !w.removed[i] {
+            } else if !bodies.removed[i] {
                 p.mass += b.mass[i];
                 p.moment += b.position[i] * b.mass[i];
                 p.momentum += b.velocity[i] * b.mass[i];
@@ -133,7 +133,7 @@ impl MassDamping {
         ang.resize(n, (Vector3::zeros(), Matrix3::zeros()));
         for i in 0..n {
             let p = &self.pieces[self.parent[i] as usize];
-            if b.kinematic[i] || w.removed[i] || p.grounded {
+            if b.kinematic[i] || bodies.removed[i] || p.grounded {
                 continue;
             }
             let r = b.position[i] - p.moment;
@@ -158,20 +158,20 @@ impl Stage for MassDamping {
         "damping"
     }
 
-    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
-        let (alpha, settling) = (self.alpha, w.settling_damping);
+    fn run(&mut self, ctx: &mut StepContext<'_>) -> Result<(), StageError> {
+        let (alpha, settling) = (self.alpha, ctx.params.settling_damping);
         if alpha == 0.0 && settling == 0.0 {
             return Ok(());
         }
         if alpha > 0.0 {
-            self.pieces(w);
+            self.pieces(ctx.bodies, &ctx.topology.interfaces);
         }
-        let vg = w.ground.velocity;
-        let (adj, active) = (&w.adjacency, &w.interfaces.active);
-        let b = &mut w.blocks;
+        let vg = ctx.ground.velocity;
+        let (adj, active) = (&ctx.topology.adjacency, &ctx.topology.interfaces.active);
+        let b = &mut ctx.bodies.blocks;
         let mut power = 0.0;
         for i in 0..b.len() {
-            if b.kinematic[i] || w.removed[i] {
+            if b.kinematic[i] || ctx.bodies.removed[i] {
                 continue;
             }
             let mut f = Vector3::zeros();
@@ -200,7 +200,7 @@ impl Stage for MassDamping {
             b.force[i] += f;
             b.torque[i] += t;
         }
-        w.energies.damping -= power * w.dt;
+        ctx.ledger.energies.damping -= power * ctx.params.dt;
         Ok(())
     }
 }

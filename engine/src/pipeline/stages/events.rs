@@ -7,7 +7,7 @@ use super::bonds::cut;
 use crate::pipeline::checkpoint::{self, CheckpointError};
 use crate::pipeline::registry::{Effect, EffectId, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
-use crate::pipeline::world::{Phase, World};
+use crate::pipeline::world::{Phase, StepContext};
 use crate::scene::EventAction;
 
 /// `[[events]]`: removals, cuts and impulses at given times.
@@ -24,7 +24,7 @@ fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, crate::scene::SceneError> {
     for e in &s.scene.events {
         let event = Scheduled {
             time: e.time,
-            blocks: crate::model::select(&s.world.blocks, &e.select)?,
+            blocks: crate::model::select(&s.world.bodies.blocks, &e.select)?,
             action: match &e.action {
                 EventAction::Remove => Action::Remove,
                 EventAction::Cut => Action::Cut,
@@ -112,14 +112,14 @@ impl Stage for Events {
         Ok(())
     }
 
-    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
-        if w.phase == Phase::Settling {
+    fn run(&mut self, ctx: &mut StepContext<'_>) -> Result<(), StageError> {
+        if ctx.params.phase == Phase::Settling {
             return Ok(());
         }
         // Events of a stage that began are timed from its start.
         let mut k = 0;
         while k < self.held.len() {
-            match w.staging.stage_start(self.held[k].0) {
+            match ctx.staging.stage_start(self.held[k].0) {
                 Some(start) => {
                     let (_, mut e) = self.held.remove(k);
                     e.time += start;
@@ -131,53 +131,55 @@ impl Stage for Events {
         while self
             .pending
             .first()
-            .is_some_and(|e| e.time <= w.time + 1e-12)
+            .is_some_and(|e| e.time <= ctx.clock.time + 1e-12)
         {
             let e = self.pending.remove(0);
-            apply(w, &e);
+            apply(ctx, &e);
         }
         Ok(())
     }
 }
 
 /// Carries out one event on the world.
-pub fn apply(w: &mut World, e: &Scheduled) {
+pub fn apply(ctx: &mut StepContext<'_>, e: &Scheduled) {
     match &e.action {
         Action::Remove => {
             for &blk in &e.blocks {
-                for k in 0..w.adjacency.of(blk).len() {
-                    let (i, _) = w.adjacency.of(blk)[k];
-                    cut(w, i as usize);
+                for k in 0..ctx.topology.adjacency.of(blk).len() {
+                    let (i, _) = ctx.topology.adjacency.of(blk)[k];
+                    cut(ctx, i as usize);
                 }
                 // The charge takes the block's energy out of the system.
-                if !w.blocks.kinematic[blk] && !w.removed[blk] {
-                    w.energies.input_work -= w.block_kinetic(blk) + w.block_potential(blk);
+                if !ctx.bodies.blocks.kinematic[blk] && !ctx.bodies.removed[blk] {
+                    ctx.ledger.energies.input_work -= ctx.bodies.block_kinetic(blk)
+                        + ctx.bodies.block_potential(blk, &ctx.params.gravity);
                 }
-                if !w.removed[blk] {
-                    w.changes.removed.push(blk as u32);
+                if !ctx.bodies.removed[blk] {
+                    ctx.changes.removed.push(blk as u32);
                 }
-                w.removed[blk] = true;
-                w.blocks.velocity[blk].fill(0.0);
-                w.blocks.angular_momentum[blk].fill(0.0);
-                w.blocks.angular_velocity[blk].fill(0.0);
+                ctx.bodies.removed[blk] = true;
+                ctx.bodies.blocks.velocity[blk].fill(0.0);
+                ctx.bodies.blocks.angular_momentum[blk].fill(0.0);
+                ctx.bodies.blocks.angular_velocity[blk].fill(0.0);
             }
         }
         Action::Cut => {
             for &blk in &e.blocks {
-                for k in 0..w.adjacency.of(blk).len() {
-                    let (i, _) = w.adjacency.of(blk)[k];
-                    cut(w, i as usize);
+                for k in 0..ctx.topology.adjacency.of(blk).len() {
+                    let (i, _) = ctx.topology.adjacency.of(blk)[k];
+                    cut(ctx, i as usize);
                 }
             }
         }
         Action::Impulse(v) => {
             for &blk in &e.blocks {
-                if !w.blocks.kinematic[blk] && !w.removed[blk] {
+                if !ctx.bodies.blocks.kinematic[blk] && !ctx.bodies.removed[blk] {
                     // The kick's kinetic energy is work put in, for the balance.
-                    let (m, before) = (w.blocks.mass[blk], w.blocks.velocity[blk]);
-                    w.blocks.velocity[blk] += v;
-                    let after = w.blocks.velocity[blk];
-                    w.energies.input_work +=
+                    let (m, before) =
+                        (ctx.bodies.blocks.mass[blk], ctx.bodies.blocks.velocity[blk]);
+                    ctx.bodies.blocks.velocity[blk] += v;
+                    let after = ctx.bodies.blocks.velocity[blk];
+                    ctx.ledger.energies.input_work +=
                         0.5 * m * (after.norm_squared() - before.norm_squared());
                 }
             }

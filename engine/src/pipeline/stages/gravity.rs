@@ -3,7 +3,7 @@
 
 use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
-use crate::pipeline::world::{Phase, World};
+use crate::pipeline::world::{Phase, StepContext};
 
 /// `[effects] gravity = true`.
 pub const EFFECT: Effect = Effect {
@@ -35,30 +35,30 @@ impl Stage for Gravity {
         "gravity"
     }
 
-    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
-        let factor = w.load_scale * w.staging.gravity_factor();
-        let g = w.gravity * factor;
+    fn run(&mut self, ctx: &mut StepContext<'_>) -> Result<(), StageError> {
+        let factor = ctx.params.load_scale * ctx.staging.gravity_factor();
+        let g = ctx.params.gravity * factor;
         // The part of the load whose work the potential does not count.
-        let unbooked = if w.phase == Phase::Settling {
+        let unbooked = if ctx.params.phase == Phase::Settling {
             Some(g)
         } else if factor != 1.0 {
-            Some(g - w.gravity)
+            Some(g - ctx.params.gravity)
         } else {
             None
         };
         let mut work = 0.0;
-        let b = &mut w.blocks;
+        let b = &mut ctx.bodies.blocks;
         for i in 0..b.len() {
             if !b.kinematic[i] {
                 b.force[i] += g * b.mass[i];
                 if let Some(u) = unbooked
-                    && !w.removed[i]
+                    && !ctx.bodies.removed[i]
                 {
                     work += b.mass[i] * u.dot(&b.velocity[i]);
                 }
             }
         }
-        w.energies.input_work += work * w.dt;
+        ctx.ledger.energies.input_work += work * ctx.params.dt;
         Ok(())
     }
 }

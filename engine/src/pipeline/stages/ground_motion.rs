@@ -9,7 +9,7 @@ use nalgebra::Vector3;
 use crate::loads::GroundMotion;
 use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
-use crate::pipeline::world::{GroundState, World};
+use crate::pipeline::world::{GroundState, StepContext, World};
 
 /// `[ground_motion]`: the record (or protocol) the foundations follow.
 pub const EFFECT: Effect = Effect {
@@ -42,7 +42,7 @@ pub struct GroundShaking {
 
 impl GroundShaking {
     pub fn new(world: &World, motion: GroundMotion, start: f64) -> Self {
-        let b = &world.blocks;
+        let b = &world.bodies.blocks;
         let foundations = (0..b.len())
             .filter(|&i| b.kinematic[i])
             .map(|i| (i, b.position[i]))
@@ -60,20 +60,20 @@ impl Stage for GroundShaking {
         "ground motion"
     }
 
-    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
+    fn run(&mut self, ctx: &mut StepContext<'_>) -> Result<(), StageError> {
         // At rest while settling, and before the load stage that plays it.
-        let t = w
+        let t = ctx
             .staging
-            .ground_time(w.time, w.phase)
+            .ground_time(ctx.clock.time, ctx.params.phase)
             .map_or(0.0, |t| t - self.start);
-        w.ground = GroundState {
+        *ctx.ground = GroundState {
             displacement: self.motion.displacement(t),
             velocity: self.motion.velocity(t),
             acceleration: self.motion.acceleration(t),
         };
         for &(i, rest) in &self.foundations {
-            w.blocks.position[i] = rest + w.ground.displacement;
-            w.blocks.velocity[i] = w.ground.velocity;
+            ctx.bodies.blocks.position[i] = rest + ctx.ground.displacement;
+            ctx.bodies.blocks.velocity[i] = ctx.ground.velocity;
         }
         Ok(())
     }

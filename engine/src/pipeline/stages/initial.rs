@@ -13,7 +13,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use crate::model::{BlockSet, Model};
 use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
-use crate::pipeline::world::{Phase, World};
+use crate::pipeline::world::{Phase, StepContext};
 use crate::scene::SceneError;
 use crate::scene::initial::{DisplacementShape, InitialCondition, PointMass};
 
@@ -30,7 +30,7 @@ fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, SceneError> {
     if s.scene.initial_conditions.is_empty() {
         return Ok(Vec::new());
     }
-    let stage = InitialConditions::new(&s.world.blocks, &s.scene.initial_conditions)?;
+    let stage = InitialConditions::new(&s.world.bodies.blocks, &s.scene.initial_conditions)?;
     Ok(vec![Placed::new(Slot::Start, stage)])
 }
 
@@ -94,30 +94,29 @@ impl Stage for InitialConditions {
         "initial_conditions"
     }
 
-    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
-        if w.phase == Phase::Settling {
+    fn run(&mut self, ctx: &mut StepContext<'_>) -> Result<(), StageError> {
+        if ctx.params.phase == Phase::Settling {
             return Ok(());
         }
         if let Some(before) = self.strain_before.take() {
-            w.energies.input_work += w.energies.strain - before;
+            ctx.ledger.energies.input_work += ctx.ledger.energies.strain - before;
             return Ok(());
         }
         if self.pending.is_empty() {
             return Ok(());
         }
-        let before = w.kinetic_energy() + w.potential_energy();
-        self.strain_before = Some(w.energies.strain);
+        let before = ctx.kinetic_energy() + ctx.potential_energy();
+        self.strain_before = Some(ctx.ledger.energies.strain);
         for (blocks, c) in std::mem::take(&mut self.pending) {
-            apply(w, &blocks, &c);
+            apply(&mut ctx.bodies.blocks, &blocks, &c);
         }
-        w.energies.input_work += w.kinetic_energy() + w.potential_energy() - before;
+        ctx.ledger.energies.input_work += ctx.kinetic_energy() + ctx.potential_energy() - before;
         Ok(())
     }
 }
 
 /// Centre of mass of `blocks`.
-fn centre_of_mass(w: &World, blocks: &[usize]) -> Vector3<f64> {
-    let b = &w.blocks;
+fn centre_of_mass(b: &BlockSet, blocks: &[usize]) -> Vector3<f64> {
     let m: f64 = blocks.iter().map(|&i| b.mass[i]).sum();
     blocks
         .iter()
@@ -127,8 +126,7 @@ fn centre_of_mass(w: &World, blocks: &[usize]) -> Vector3<f64> {
 }
 
 /// Turns block `i` about its centre by `turn` (its angular momentum turns with it).
-fn turn_block(w: &mut World, i: usize, turn: &UnitQuaternion<f64>) {
-    let b = &mut w.blocks;
+fn turn_block(b: &mut BlockSet, i: usize, turn: &UnitQuaternion<f64>) {
     b.orientation[i] = turn * b.orientation[i];
     b.rotation[i] = b.orientation[i].to_rotation_matrix().into_inner();
     b.angular_momentum[i] = turn * b.angular_momentum[i];
@@ -136,13 +134,13 @@ fn turn_block(w: &mut World, i: usize, turn: &UnitQuaternion<f64>) {
 }
 
 /// Applies one condition to its blocks: rotation, displacement, then motion.
-fn apply(w: &mut World, blocks: &[usize], c: &InitialCondition) {
+fn apply(b: &mut BlockSet, blocks: &[usize], c: &InitialCondition) {
     if c.rotation != Vector3::zeros() {
-        let pivot = c.pivot.unwrap_or_else(|| centre_of_mass(w, blocks));
+        let pivot = c.pivot.unwrap_or_else(|| centre_of_mass(b, blocks));
         let turn = UnitQuaternion::from_scaled_axis(c.rotation);
         for &i in blocks {
-            w.blocks.position[i] = pivot + turn * (w.blocks.position[i] - pivot);
-            turn_block(w, i, &turn);
+            b.position[i] = pivot + turn * (b.position[i] - pivot);
+            turn_block(b, i, &turn);
         }
     }
     if c.displacement != Vector3::zeros() {
@@ -150,31 +148,30 @@ fn apply(w: &mut World, blocks: &[usize], c: &InitialCondition) {
         match c.shape {
             DisplacementShape::Uniform => {
                 for &i in blocks {
-                    w.blocks.position[i] += d;
+                    b.position[i] += d;
                 }
             }
             DisplacementShape::Cantilever => {
                 let top = blocks
                     .iter()
-                    .map(|&i| w.blocks.position[i].z)
+                    .map(|&i| b.position[i].z)
                     .fold(f64::MIN, f64::max);
                 let top = top.max(f64::MIN_POSITIVE);
                 for &i in blocks {
-                    let xi = (w.blocks.position[i].z / top).max(0.0);
-                    w.blocks.position[i] += d * (xi * xi * (3.0 - xi) / 2.0);
+                    let xi = (b.position[i].z / top).max(0.0);
+                    b.position[i] += d * (xi * xi * (3.0 - xi) / 2.0);
                     // The block takes the slope of the shape: its vertical axis
                     // turns towards `du/dz`.
                     let slope = d * (3.0 * xi * (2.0 - xi) / (2.0 * top));
                     let turn = UnitQuaternion::from_scaled_axis(Vector3::z().cross(&slope));
-                    turn_block(w, i, &turn);
+                    turn_block(b, i, &turn);
                 }
             }
         }
     }
     if c.velocity != Vector3::zeros() || c.angular_velocity != Vector3::zeros() {
-        let centre = centre_of_mass(w, blocks);
+        let centre = centre_of_mass(b, blocks);
         let omega = c.angular_velocity;
-        let b = &mut w.blocks;
         for &i in blocks {
             b.velocity[i] += c.velocity + omega.cross(&(b.position[i] - centre));
             let r = &b.rotation[i];

@@ -16,7 +16,7 @@ use rayon::prelude::*;
 use crate::model::angular_velocity;
 use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
-use crate::pipeline::world::World;
+use crate::pipeline::world::StepContext;
 
 /// Velocity Verlet itself: every scene has it, in two slots.
 pub const EFFECT: Effect = Effect {
@@ -124,10 +124,10 @@ impl Stage for Drift {
         "drift"
     }
 
-    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
-        let dt = w.dt;
+    fn run(&mut self, ctx: &mut StepContext<'_>) -> Result<(), StageError> {
+        let dt = ctx.params.dt;
         let h = 0.5 * dt;
-        let b = &mut w.blocks;
+        let b = &mut ctx.bodies.blocks;
         let pose = (
             &mut b.position,
             &mut b.orientation,
@@ -143,7 +143,7 @@ impl Stage for Drift {
             &b.inertia,
             &b.inv_inertia,
             &b.kinematic,
-            &w.removed,
+            &ctx.bodies.removed,
         );
         (pose.into_par_iter(), load.into_par_iter())
             .into_par_iter()
@@ -161,8 +161,8 @@ impl Stage for Drift {
                     t.fill(0.0);
                 },
             );
-        w.time += dt;
-        w.step += 1;
+        ctx.clock.time += dt;
+        ctx.clock.step += 1;
         Ok(())
     }
 }
@@ -179,9 +179,9 @@ impl Stage for Kick {
         "kick"
     }
 
-    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
-        let h = 0.5 * w.dt;
-        let b = &mut w.blocks;
+    fn run(&mut self, ctx: &mut StepContext<'_>) -> Result<(), StageError> {
+        let h = 0.5 * ctx.params.dt;
+        let b = &mut ctx.bodies.blocks;
         (
             &mut b.velocity,
             &mut b.angular_momentum,
@@ -192,7 +192,7 @@ impl Stage for Kick {
             &b.rotation,
             &b.inv_inertia,
             &b.kinematic,
-            &w.removed,
+            &ctx.bodies.removed,
         )
             .into_par_iter()
             .with_min_len(CHUNK)

@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 use crate::pipeline::checkpoint::{self, CheckpointError};
 use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
-use crate::pipeline::world::World;
+use crate::pipeline::world::StepContext;
 
 /// `[[loads]]`: each load's force shared equally by the blocks it selects.
 pub const EFFECT: Effect = Effect {
@@ -20,7 +20,7 @@ fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, crate::scene::SceneError> {
     let mut loads = Vec::new();
     let mut sources = Vec::new();
     for (k, l) in s.scene.loads.iter().enumerate() {
-        let blocks = crate::model::select(&s.world.blocks, &l.select)?;
+        let blocks = crate::model::select(&s.world.bodies.blocks, &l.select)?;
         let share = l.force / blocks.len() as f64;
         sources.extend(std::iter::repeat_n(k, blocks.len()));
         loads.extend(blocks.into_iter().map(|b| (b, share)));
@@ -71,19 +71,19 @@ impl Stage for PointLoads {
         Ok(())
     }
 
-    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
+    fn run(&mut self, ctx: &mut StepContext<'_>) -> Result<(), StageError> {
         for (k, &(i, f)) in self.loads.iter().enumerate() {
-            if w.removed[i] {
+            if ctx.bodies.removed[i] {
                 continue;
             }
-            let f = f * (w.load_scale * w.staging.load_factor(self.sources[k]));
-            let x = w.blocks.position[i];
+            let f = f * (ctx.params.load_scale * ctx.staging.load_factor(self.sources[k]));
+            let x = ctx.bodies.blocks.position[i];
             if let Some((f_prev, x_prev)) = self.last[k] {
                 // Trapezoidal work of the load over the last drift.
-                w.energies.input_work += 0.5 * (f + f_prev).dot(&(x - x_prev));
+                ctx.ledger.energies.input_work += 0.5 * (f + f_prev).dot(&(x - x_prev));
             }
             self.last[k] = Some((f, x));
-            w.blocks.force[i] += f;
+            ctx.bodies.blocks.force[i] += f;
         }
         Ok(())
     }

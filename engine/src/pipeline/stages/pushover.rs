@@ -32,7 +32,7 @@ use std::sync::{Arc, Mutex};
 use crate::model::BlockSet;
 use crate::pipeline::registry::{Effect, EffectId, EnergyLine, Placed, Setup, Slot};
 use crate::pipeline::stage::{Stage, StageError};
-use crate::pipeline::world::World;
+use crate::pipeline::world::StepContext;
 use crate::pushover::{CapacityCurve, CapacityPoint};
 use crate::record::MemberKind;
 use crate::scene::SceneError;
@@ -52,7 +52,7 @@ fn build(s: &mut Setup<'_>) -> Result<Vec<Placed>, SceneError> {
         return Ok(Vec::new());
     };
     let (stage, curve) = Pushover::new(
-        &s.world.blocks,
+        &s.world.bodies.blocks,
         p,
         s.scene.frame.storeys.len(),
         s.scene.end_time,
@@ -206,8 +206,7 @@ impl Pushover {
         Ok((stage, curve))
     }
 
-    fn weighted(&self, w: &World, set: &[(usize, f64)], velocity: bool) -> f64 {
-        let b = &w.blocks;
+    fn weighted(&self, b: &BlockSet, set: &[(usize, f64)], velocity: bool) -> f64 {
         set.iter()
             .map(|&(i, s)| {
                 let v = if velocity {
@@ -244,21 +243,21 @@ impl Stage for Pushover {
         "pushover"
     }
 
-    fn run(&mut self, w: &mut World) -> Result<(), StageError> {
+    fn run(&mut self, ctx: &mut StepContext<'_>) -> Result<(), StageError> {
         // Without load stages, the main phase; else the push's stage on.
-        let Some((t0, span)) = w.staging.push_window(w.phase, self.end_time) else {
+        let Some((t0, span)) = ctx.staging.push_window(ctx.params.phase, self.end_time) else {
             return Ok(());
         };
-        let x = self.weighted(w, &self.control, false);
+        let x = self.weighted(&ctx.bodies.blocks, &self.control, false);
         let start = *self.start.get_or_insert(x);
         let u = x - start;
-        let goal = push_path((w.time - t0) / span) * self.target;
-        let omega = 2.0 * PI / (SERVO_STEPS * w.dt);
+        let goal = push_path((ctx.clock.time - t0) / span) * self.target;
+        let omega = 2.0 * PI / (SERVO_STEPS * ctx.params.dt);
         let (k, c) = (
             self.servo_mass * omega * omega,
             2.0 * self.servo_mass * omega,
         );
-        let v = self.weighted(w, &self.control, true);
+        let v = self.weighted(&ctx.bodies.blocks, &self.control, true);
         // Damping on the control point's own velocity: the load starts from
         // zero (damping against the push rate would kick the frame at the
         // start); in steady motion the point lags its target by `c rate / k`,
@@ -266,25 +265,25 @@ impl Stage for Pushover {
         let load = k * (goal - u) - c * v;
         let axis = self.axis;
         for &(i, s) in &self.loads {
-            w.blocks.force[i][axis] += s * load;
+            ctx.bodies.blocks.force[i][axis] += s * load;
         }
         // Work of the load: trapezoidal over the step, on the loaded point.
-        let at = self.weighted(w, &self.loads, false);
+        let at = self.weighted(&ctx.bodies.blocks, &self.loads, false);
         if let Some((last_load, last_at)) = self.last {
             let work = 0.5 * (load + last_load) * (at - last_at);
             self.work += work;
-            w.energies.input_work += work;
+            ctx.ledger.energies.input_work += work;
         }
         self.last = Some((load, at));
         let next_sample = self.next_sample.get_or_insert(t0);
-        if w.time + 1e-12 >= *next_sample {
+        if ctx.clock.time + 1e-12 >= *next_sample {
             *next_sample += span / SAMPLES;
-            let b = &w.blocks;
+            let b = &ctx.bodies.blocks;
             let reaction: f64 = (0..b.len())
                 .filter(|&i| b.kinematic[i])
                 .map(|i| b.force[i][axis])
                 .sum();
-            let kinetic = w.kinetic_energy();
+            let kinetic = ctx.kinetic_energy();
             let mut curve = self
                 .curve
                 .lock()

@@ -217,6 +217,7 @@ mod zero_cover {
         assert_eq!(s.status, crate::record::RunStatus::Completed, "{s:?}");
         assert!(
             sim.world
+                .bodies
                 .blocks
                 .position
                 .iter()
