@@ -111,33 +111,48 @@ impl<'a> FrameGen<'a> {
         (s.b, s.h)
     }
 
+    /// The grid points `(i, j)`, x line by x line (the order blocks are
+    /// numbered in).
+    fn grid(&self) -> impl Iterator<Item = (usize, usize)> + use<> {
+        let ny = self.ys.len();
+        (0..self.xs.len()).flat_map(move |i| (0..ny).map(move |j| (i, j)))
+    }
+
+    /// A new member of `kind` called `label`, and the info of its blocks at
+    /// storey (or level) `storey` and grid point `(i, j)`.
+    fn member_info(
+        &mut self,
+        kind: MemberKind,
+        label: String,
+        storey: usize,
+        (i, j): (usize, usize),
+    ) -> BlockInfo {
+        BlockInfo {
+            kind,
+            member: self.b.member(kind, label),
+            storey: storey as u32,
+            grid: [i as u32, j as u32],
+        }
+    }
+
     /// A kinematic foundation block under every grid point.
     fn foundations(&mut self) {
         let f = self.f;
         let (cb, ch) = self.col_plan(1);
         let s = f.column_section[0];
-        for i in 0..self.xs.len() {
-            for j in 0..self.ys.len() {
-                let (x, y) = (self.xs[i], self.ys[j]);
-                let m = self
-                    .b
-                    .member(MemberKind::Foundation, format!("foundation F({i},{j})"));
-                let info = BlockInfo {
-                    kind: MemberKind::Foundation,
-                    member: m,
-                    storey: 0,
-                    grid: [i as u32, j as u32],
-                };
-                let half = Vector3::new(cb / 2.0, ch / 2.0, f.foundation_depth / 2.0);
-                let mass = solid(half, self.density(s));
-                self.top_of[i][j] = self.b.block(
-                    Vector3::new(x, y, -f.foundation_depth / 2.0),
-                    half,
-                    mass,
-                    true,
-                    info,
-                );
-            }
+        for (i, j) in self.grid() {
+            let (x, y) = (self.xs[i], self.ys[j]);
+            let label = format!("foundation F({i},{j})");
+            let info = self.member_info(MemberKind::Foundation, label, 0, (i, j));
+            let half = Vector3::new(cb / 2.0, ch / 2.0, f.foundation_depth / 2.0);
+            let mass = solid(half, self.density(s));
+            self.top_of[i][j] = self.b.block(
+                Vector3::new(x, y, -f.foundation_depth / 2.0),
+                half,
+                mass,
+                true,
+                info,
+            );
         }
     }
 
@@ -152,32 +167,23 @@ impl<'a> FrameGen<'a> {
         let (cb, ch) = self.col_plan(k);
         let n = f.blocks_per_column;
         let l = (z_under - z_bot) / n as f64;
-        for i in 0..self.xs.len() {
-            for j in 0..self.ys.len() {
-                let (x, y) = (self.xs[i], self.ys[j]);
-                let m = self
+        for (i, j) in self.grid() {
+            let (x, y) = (self.xs[i], self.ys[j]);
+            let label = format!("column C({i},{j}) storey {k}");
+            let info = self.member_info(MemberKind::Column, label, k, (i, j));
+            let half = Vector3::new(cb / 2.0, ch / 2.0, l / 2.0);
+            let mass = solid(half, self.density(s_col));
+            let mut below = self.top_of[i][j];
+            for s in 0..n {
+                let zc = z_bot + l * (s as f64 + 0.5);
+                let blk = self
                     .b
-                    .member(MemberKind::Column, format!("column C({i},{j}) storey {k}"));
-                let info = BlockInfo {
-                    kind: MemberKind::Column,
-                    member: m,
-                    storey: k as u32,
-                    grid: [i as u32, j as u32],
-                };
-                let half = Vector3::new(cb / 2.0, ch / 2.0, l / 2.0);
-                let mass = solid(half, self.density(s_col));
-                let mut below = self.top_of[i][j];
-                for s in 0..n {
-                    let zc = z_bot + l * (s as f64 + 0.5);
-                    let blk = self
-                        .b
-                        .block(Vector3::new(x, y, zc), half, mass, false, info);
-                    self.b
-                        .interface(below, blk, Vector3::new(x, y, zc - l / 2.0), Axis::Z, s_col);
-                    below = blk;
-                }
-                self.top_of[i][j] = below;
+                    .block(Vector3::new(x, y, zc), half, mass, false, info);
+                self.b
+                    .interface(below, blk, Vector3::new(x, y, zc - l / 2.0), Axis::Z, s_col);
+                below = blk;
             }
+            self.top_of[i][j] = below;
         }
     }
 
@@ -189,24 +195,22 @@ impl<'a> FrameGen<'a> {
         let depth = self.floor_depth[k - 1];
         let z_under = z_top - depth;
         let s_col = f.column_section[k - 1];
-        for i in 0..self.xs.len() {
-            for j in 0..self.ys.len() {
-                let (x, y) = (self.xs[i], self.ys[j]);
-                let zc = z_top - depth / 2.0;
-                let blk = match f.division {
-                    Division::BeamColumnJoint => self.joint(k, (i, j), zc),
-                    Division::SlabColumn => self.slab_region(k, (i, j), zc),
-                };
-                self.b.interface(
-                    self.top_of[i][j],
-                    blk,
-                    Vector3::new(x, y, z_under),
-                    Axis::Z,
-                    s_col,
-                );
-                self.floor[k][i][j] = blk;
-                self.top_of[i][j] = blk;
-            }
+        for (i, j) in self.grid() {
+            let (x, y) = (self.xs[i], self.ys[j]);
+            let zc = z_top - depth / 2.0;
+            let blk = match f.division {
+                Division::BeamColumnJoint => self.joint(k, (i, j), zc),
+                Division::SlabColumn => self.slab_region(k, (i, j), zc),
+            };
+            self.b.interface(
+                self.top_of[i][j],
+                blk,
+                Vector3::new(x, y, z_under),
+                Axis::Z,
+                s_col,
+            );
+            self.floor[k][i][j] = blk;
+            self.top_of[i][j] = blk;
         }
     }
 
@@ -215,15 +219,8 @@ impl<'a> FrameGen<'a> {
         let depth = self.floor_depth[k - 1];
         let (cb, ch) = self.col_plan(k);
         let s_col = self.f.column_section[k - 1];
-        let m = self
-            .b
-            .member(MemberKind::Joint, format!("joint J({i},{j}) level {k}"));
-        let info = BlockInfo {
-            kind: MemberKind::Joint,
-            member: m,
-            storey: k as u32,
-            grid: [i as u32, j as u32],
-        };
+        let label = format!("joint J({i},{j}) level {k}");
+        let info = self.member_info(MemberKind::Joint, label, k, (i, j));
         let half = Vector3::new(cb / 2.0, ch / 2.0, depth / 2.0);
         let mass = solid(half, self.density(s_col));
         self.b.block(
@@ -260,15 +257,8 @@ impl<'a> FrameGen<'a> {
         let (y0, y1) = span(&self.ys, j, ch);
         let half = Vector3::new((x1 - x0) / 2.0, (y1 - y0) / 2.0, depth / 2.0);
         let centre = Vector3::new(0.5 * (x0 + x1), 0.5 * (y0 + y1), zc);
-        let m = self
-            .b
-            .member(MemberKind::Slab, format!("slab S({i},{j}) level {k}"));
-        let info = BlockInfo {
-            kind: MemberKind::Slab,
-            member: m,
-            storey: k as u32,
-            grid: [i as u32, j as u32],
-        };
+        let label = format!("slab S({i},{j}) level {k}");
+        let info = self.member_info(MemberKind::Slab, label, k, (i, j));
         // Lumped mass: the beams, joint and slab of the region, the slab less
         // the plan the full-depth beams and joint already fill.
         let (ax, ay) = (x1 - x0, y1 - y0);
@@ -348,13 +338,7 @@ impl<'a> FrameGen<'a> {
                                 Axis::X => format!("beam BX({ia}-{ib},{line}) level {k}"),
                                 _ => format!("beam BY({line},{ja}-{jb}) level {k}"),
                             };
-                            let m = self.b.member(MemberKind::Beam, label);
-                            let info = BlockInfo {
-                                kind: MemberKind::Beam,
-                                member: m,
-                                storey: k as u32,
-                                grid: [ia as u32, ja as u32],
-                            };
+                            let info = self.member_info(MemberKind::Beam, label, k, (ia, ja));
                             let half = match axis {
                                 Axis::X => Vector3::new(l / 2.0, sb.b / 2.0, sb.h / 2.0),
                                 _ => Vector3::new(sb.b / 2.0, l / 2.0, sb.h / 2.0),
@@ -415,14 +399,36 @@ fn solid(half: Vector3<f64>, density: f64) -> f64 {
     8.0 * half.x * half.y * half.z * density
 }
 
+/// Clear length of the x beams and of the y beams of one level [m] (zero
+/// along an axis without bays).
+fn beam_lengths(
+    xs: &[f64],
+    ys: &[f64],
+    (cb, ch): (f64, f64),
+    (has_x, has_y): (bool, bool),
+) -> [f64; 2] {
+    let clear = |has: bool, along: &[f64], face: f64, lines: usize| {
+        if has {
+            ((along[along.len() - 1] - along[0]) - (along.len() - 1) as f64 * face) * lines as f64
+        } else {
+            0.0
+        }
+    };
+    [
+        clear(has_x, xs, cb, ys.len()),
+        clear(has_y, ys, ch, xs.len()),
+    ]
+}
+
 /// Total clear length of the beams of one level [m].
 fn beam_length_sum(xs: &[f64], ys: &[f64], cb: f64, ch: f64, has_x: bool, has_y: bool) -> f64 {
+    let [lx, ly] = beam_lengths(xs, ys, (cb, ch), (has_x, has_y));
     let mut sum = 0.0;
     if has_x {
-        sum += ((xs[xs.len() - 1] - xs[0]) - (xs.len() - 1) as f64 * cb) * ys.len() as f64;
+        sum += lx;
     }
     if has_y {
-        sum += ((ys[ys.len() - 1] - ys[0]) - (ys.len() - 1) as f64 * ch) * xs.len() as f64;
+        sum += ly;
     }
     sum
 }
@@ -444,12 +450,13 @@ fn beam_plan_area(
     [bx, by]: [f64; 2],
     (has_x, has_y): (bool, bool),
 ) -> f64 {
+    let [lx, ly] = beam_lengths(xs, ys, (cb, ch), (has_x, has_y));
     let mut a = 0.0;
     if has_x {
-        a += ((xs[xs.len() - 1] - xs[0]) - (xs.len() - 1) as f64 * cb) * ys.len() as f64 * bx;
+        a += lx * bx;
     }
     if has_y {
-        a += ((ys[ys.len() - 1] - ys[0]) - (ys.len() - 1) as f64 * ch) * xs.len() as f64 * by;
+        a += ly * by;
     }
     a
 }
