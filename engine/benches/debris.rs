@@ -32,7 +32,7 @@ fn rapier_pose(b: &rp::RigidBody) -> Pose {
 fn run_rapier(n: usize, seconds: f64) -> Outcome {
     let cuboids = debris::cuboids(n);
     let mut world = rp::PhysicsWorld::new();
-    world.params.gravity = rp::Vector::new(0.0, 0.0, -engine::scene::G);
+    world.gravity = rp::Vector::new(0.0, 0.0, -engine::scene::G);
     world.integration_parameters.dt = debris::DT;
     world.insert_collider(
         rp::ColliderBuilder::cuboid(1000.0, 1000.0, 1.0)
