@@ -110,7 +110,7 @@ fn factors(omegas: &[f64], critical: f64, beta: f64) -> Vec<f64> {
 
 /// Added mass per class for the given factors.
 fn classes(w: &World, factors: &[f64]) -> Vec<ClassMass> {
-    let b = &w.blocks;
+    let b = &w.bodies.blocks;
     let mut out: Vec<ClassMass> = MemberKind::ALL
         .iter()
         .map(|&kind| ClassMass {
@@ -121,7 +121,7 @@ fn classes(w: &World, factors: &[f64]) -> Vec<ClassMass> {
         })
         .collect();
     for (i, &s) in factors.iter().enumerate() {
-        if b.kinematic[i] || w.removed[i] {
+        if b.kinematic[i] || w.bodies.removed[i] {
             continue;
         }
         let c = &mut out[b.info[i].kind as usize];
@@ -141,10 +141,10 @@ fn classes(w: &World, factors: &[f64]) -> Vec<ClassMass> {
 /// `spec.max_added_share` of its own mass. `beta` is the stiffness-damping
 /// coefficient \[s\].
 pub fn apply(w: &mut World, spec: &MassScalingSpec, beta: f64, safety: f64) -> MassScalingReport {
-    let n = w.blocks.len();
+    let n = w.bodies.blocks.len();
     let omegas: Vec<f64> = (0..n)
         .map(|i| {
-            if w.blocks.kinematic[i] || w.removed[i] {
+            if w.bodies.blocks.kinematic[i] || w.bodies.removed[i] {
                 0.0
             } else {
                 timestep::block_omega(w, i)
@@ -187,7 +187,7 @@ pub fn apply(w: &mut World, spec: &MassScalingSpec, beta: f64, safety: f64) -> M
         reached_step: (critical * safety).min(spec.target_step),
         classes: classes(w, &f),
     };
-    let b = &mut w.blocks;
+    let b = &mut w.bodies.blocks;
     for (i, &s) in f.iter().enumerate() {
         if s > 1.0 {
             b.mass[i] *= s;

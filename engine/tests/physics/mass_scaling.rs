@@ -24,7 +24,7 @@ fn report(sim: &Simulation) -> &MassScalingReport {
 }
 
 fn dynamic_mass(sim: &Simulation, kind: Option<MemberKind>) -> f64 {
-    let b = &sim.world.blocks;
+    let b = &sim.world.bodies.blocks;
     (0..b.len())
         .filter(|&i| !b.kinematic[i] && kind.is_none_or(|k| b.info[i].kind == k))
         .map(|i| b.mass[i])
@@ -60,7 +60,7 @@ fn added_mass_is_the_masses_difference_and_the_foundations_carry_it() {
         assert!((c.mass - dynamic_mass(&plain, Some(c.kind))).abs() < 1e-9 * c.mass);
     }
     // Rotational inertia in the same proportion, block by block.
-    let (pb, sb) = (&plain.world.blocks, &scaled.world.blocks);
+    let (pb, sb) = (&plain.world.bodies.blocks, &scaled.world.bodies.blocks);
     for i in 0..pb.len() {
         let s = sb.mass[i] / pb.mass[i];
         assert!((sb.inertia[i] - pb.inertia[i] * s).norm() < 1e-9 * sb.inertia[i].norm());
@@ -82,7 +82,7 @@ fn added_mass_is_the_masses_difference_and_the_foundations_carry_it() {
     assert!((total - r.added()).abs() < 1e-9 * r.added());
     // Settled: the springs push the foundations down with the scaled weight,
     // which differs from the unscaled one by more than the tolerance.
-    let b = &scaled.world.blocks;
+    let b = &scaled.world.bodies.blocks;
     let reaction: f64 = (0..b.len())
         .filter(|&i| b.kinematic[i])
         .map(|i| b.force[i].z)
@@ -127,19 +127,19 @@ fn cantilever_period_rises_by_the_square_root_of_the_mass_factor() {
         let text =
             engine::study::cantilever::scene_text(1, 0.3, "", false, &format!("{kick}\n{extra}"));
         let mut sim = common::build(&text);
-        let b = &sim.world.blocks;
+        let b = &sim.world.bodies.blocks;
         let dynamic: Vec<usize> = (0..b.len()).filter(|&i| !b.kinematic[i]).collect();
         assert_eq!(dynamic.len(), 1, "one block above the foundation");
         let top = dynamic[0];
         let x0 = b.position[top].x;
         let (mut last, mut t_last, mut crossings) = (0.0, 0.0, Vec::new());
-        while sim.world.time < 0.3 {
+        while sim.world.clock.time < 0.3 {
             sim.step().unwrap();
-            let x = sim.world.blocks.position[top].x - x0;
+            let x = sim.world.bodies.blocks.position[top].x - x0;
             if last > 0.0 && x <= 0.0 {
-                crossings.push(t_last + (sim.world.time - t_last) * last / (last - x));
+                crossings.push(t_last + (sim.world.clock.time - t_last) * last / (last - x));
             }
-            (last, t_last) = (x, sim.world.time);
+            (last, t_last) = (x, sim.world.clock.time);
         }
         assert!(crossings.len() >= 3, "{crossings:?}");
         let t = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
