@@ -1,4 +1,4 @@
-//! Debris benchmark (issue 3 item 8, issue 17 item 4): N cuboids 0.3 × 0.3 × 1.0 m,
+//! Debris benchmark: N cuboids 0.3 × 0.3 × 1.0 m,
 //! density 2500, dropped from 1.5–3 m in random orientations onto the ground and
 //! each other, 3 s at Δt = 1 ms; through rubble's production step (a scene's
 //! `[[cuboids.pile]]` run by `Simulation`, `engine::bench::debris`) and through

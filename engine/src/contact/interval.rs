@@ -1,4 +1,4 @@
-//! The contact solve at its own, longer step (multi-rate stepping, issue 17).
+//! The contact solve at its own, longer step (multi-rate stepping).
 //!
 //! The bonded frame needs the joint blocks' critical step (tens of µs), but
 //! contact detection and the impulse solve do not: they are speculative, so

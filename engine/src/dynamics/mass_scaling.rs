@@ -1,4 +1,4 @@
-//! Selective mass scaling (issue 17): mass, and rotational inertia in the
+//! Selective mass scaling: mass, and rotational inertia in the
 //! same proportion, added only to the blocks whose own critical step is below
 //! a target, so that the global step, set by the stiffest-for-their-mass
 //! blocks (the joints of a frame), grows to the target. Off unless the scene

@@ -1,4 +1,4 @@
-//! Known-answer tests of the contact stage (issue 3 item 7): scenes of loose
+//! Known-answer tests of the contact stage: scenes of loose
 //! cuboids (`[[cuboids.block]]`) run by the production step, `Simulation`,
 //! with gravity, the velocity-Verlet integrator and the contact stage of
 //! every other run.
