@@ -128,3 +128,36 @@ pub fn steel_spring(
     let (fs, es) = shear.force([d[1], d[2]], fn_, false, hs);
     ([fn_, fs[0], fs[1]], en + es)
 }
+
+/// A concrete and a steel law of unit figures, for the tests of the spring
+/// layouts (which care where a law's history goes, not what it holds).
+#[cfg(test)]
+pub(crate) fn unit_laws() -> (SpringLaw, SpringLaw) {
+    let shear = ShearLaw {
+        k: 1.0,
+        cohesion: 1.0,
+        friction: 0.0,
+    };
+    let concrete = SpringLaw::Concrete {
+        normal: ConcreteLaw {
+            k0: 1.0,
+            d_ct: 1.0,
+            d_cy: 1.0,
+            d_cu: 2.0,
+            p_cy: 1.0,
+            n: 2.0,
+        },
+        shear,
+    };
+    let steel = SpringLaw::Steel {
+        normal: SteelLaw {
+            k0: 1.0,
+            p_y: 1.0,
+            h: 0.0,
+            d_su: 1.0,
+            buckling: None,
+        },
+        shear,
+    };
+    (concrete, steel)
+}

@@ -161,38 +161,12 @@ impl SpringSet {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bond::{ConcreteLaw, ShearLaw, SteelLaw};
 
     /// Interfaces of mixed springs: each law's histories hold exactly that
     /// law's springs, interface by interface, and none for padding.
     #[test]
     fn histories_are_stored_per_law_without_padding() {
-        let shear = ShearLaw {
-            k: 1.0,
-            cohesion: 1.0,
-            friction: 0.0,
-        };
-        let concrete = SpringLaw::Concrete {
-            normal: ConcreteLaw {
-                k0: 1.0,
-                d_ct: 1.0,
-                d_cy: 1.0,
-                d_cu: 2.0,
-                p_cy: 1.0,
-                n: 2.0,
-            },
-            shear,
-        };
-        let steel = SpringLaw::Steel {
-            normal: SteelLaw {
-                k0: 1.0,
-                p_y: 1.0,
-                h: 0.0,
-                d_su: 1.0,
-                buckling: None,
-            },
-            shear,
-        };
+        let (concrete, steel) = crate::bond::unit_laws();
         let c = (SpringKind::ConcreteShell, [0.0; 2], 1.0, concrete);
         let s = (SpringKind::Steel, [0.0; 2], 1.0, steel);
         let mut sp = SpringSet {

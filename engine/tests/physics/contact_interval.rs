@@ -27,7 +27,7 @@ fn drop_rebounds_to_e_squared_with_the_longer_contact_step() {
     for _ in 0..((2.0 * (2.0 * h / G).sqrt() + 1.0) / DT) as usize {
         w.step();
         steps += 1;
-        let b = &w.w().blocks;
+        let b = &w.w().bodies.blocks;
         let (vz, z) = (b.velocity[0].z, b.position[0].z - half[2]);
         bounced |= vz > 0.0;
         if bounced {
@@ -44,7 +44,7 @@ fn drop_rebounds_to_e_squared_with_the_longer_contact_step() {
         (peak - expected).abs() < 0.02 * expected,
         "peak {peak}, expected {expected}"
     );
-    let t = &w.w().contact_totals;
+    let t = &w.w().contact.totals;
     // Solves ran on at most every 10th step in flight (at 4.4 m/s a step
     // of 1 ms moves the block 4.4 mm, within a quarter of the 20 mm skin).
     assert!(
@@ -72,13 +72,13 @@ fn resting_pile_stays_at_rest_with_the_longer_contact_step() {
         })
         .collect();
     let mut w = Loose::with(&stack, true, DT, MULTI_RATE);
-    let start = w.w().blocks.position.clone();
+    let start = w.w().bodies.blocks.position.clone();
     let e0 = w.energy();
     let steps = 30_000;
     for _ in 0..steps {
         w.step();
     }
-    let b = &w.w().blocks;
+    let b = &w.w().bodies.blocks;
     for (a, s) in b.position.iter().zip(&start) {
         assert!((a - s).norm() < 1e-3, "drift {}", (a - s).norm());
     }
@@ -95,7 +95,7 @@ fn resting_pile_stays_at_rest_with_the_longer_contact_step() {
         .map(|i| 0.5 * b.mass[i] * (0.5 * G * 1e-3).powi(2))
         .sum();
     assert!(w.energy() <= e0 + slack + 1e-9 * e0.abs());
-    let solves = w.w().contact_totals.broad_phase_runs;
+    let solves = w.w().contact.totals.broad_phase_runs;
     assert!(solves <= steps / 10 + 1, "{solves} solves in {steps} steps");
 }
 
@@ -112,12 +112,12 @@ fn fast_block_does_not_tunnel_with_the_longer_contact_step() {
         let mut w = Loose::with(&[slab, bullet], true, DT, MULTI_RATE);
         for _ in 0..3000 {
             w.step();
-            let z = w.w().blocks.position[1].z;
+            let z = w.w().bodies.blocks.position[1].z;
             assert!(
                 z > slab_top + 0.15 - 0.05,
                 "block centre at {z}, slab top {slab_top}"
             );
         }
-        assert!(w.w().blocks.velocity[1].z.abs() < 50.0);
+        assert!(w.w().bodies.blocks.velocity[1].z.abs() < 50.0);
     }
 }

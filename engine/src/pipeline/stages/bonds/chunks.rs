@@ -104,7 +104,6 @@ pub fn for_each_interface<T, F>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bond::{ConcreteLaw, ShearLaw, SpringLaw, SteelLaw};
     use crate::record::SpringKind;
 
     /// Over many interfaces of different mixes (more than one run, so the
@@ -112,32 +111,7 @@ mod tests {
     /// entries, each once.
     #[test]
     fn every_interface_gets_its_own_entries() {
-        let shear = ShearLaw {
-            k: 1.0,
-            cohesion: 1.0,
-            friction: 0.0,
-        };
-        let concrete = SpringLaw::Concrete {
-            normal: ConcreteLaw {
-                k0: 1.0,
-                d_ct: 1.0,
-                d_cy: 1.0,
-                d_cu: 2.0,
-                p_cy: 1.0,
-                n: 2.0,
-            },
-            shear,
-        };
-        let steel = SpringLaw::Steel {
-            normal: SteelLaw {
-                k0: 1.0,
-                p_y: 1.0,
-                h: 0.0,
-                d_su: 1.0,
-                buckling: None,
-            },
-            shear,
-        };
+        let (concrete, steel) = crate::bond::unit_laws();
         let mut sp = SpringSet {
             stride: 6,
             ..Default::default()
