@@ -1,5 +1,5 @@
 //! Runs a scene to an HDF5 recording with the engine alone (no viewer, no CLI):
-//! the light build used by measurements such as validation/opensees, where
+//! the light build used by measurements such as docs/opensees, where
 //! only the simulation is wanted.
 //!
 //! `cargo run --release -p engine --example record_scene -- SCENE.toml OUT.h5`

@@ -1,12 +1,12 @@
 #!/bin/sh
 # Pushover of models/pushover-3storey.toml in OpenSees (fibre sections) beside
-# rubble's capacity curve: validation/opensees/pushover-*.csv (the OpenSees
+# rubble's capacity curve: docs/opensees/pushover-*.csv (the OpenSees
 # curves), the table on stdout and docs/images/pushover-opensees.png.
 #
 # Needs python3 with its venv module (Debian and Ubuntu: the package
 # python3-venv, installed here with apt-get when it is missing and this runs
 # as root) and PyPI for openseespy and matplotlib, put into
-# validation/opensees/.venv (VENV overrides the folder). The rubble curve is
+# docs/opensees/.venv (VENV overrides the folder). The rubble curve is
 # out/pushover-3storey.capacity.csv; when it is missing the script runs
 # `rubble run models/pushover-3storey.toml -o out/pushover-3storey.h5` with
 # the `rubble` on PATH (RUBBLE overrides it; build it with
