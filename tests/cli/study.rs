@@ -22,6 +22,7 @@ fn quick_accuracy_study_writes_tables_and_a_plot() {
         "## Blocks per member",
         "## Lattice",
         "## Impact law",
+        "## Mass scaling",
         "| cantilever tip deflection | centroid, refinement 1 |",
         "| drop-test rebound | concrete e(v)",
         "Knee for the",
@@ -47,6 +48,20 @@ fn quick_accuracy_study_writes_tables_and_a_plot() {
         "| cantilever tip deflection | moment-preserving, refinement 1 |",
     ));
     assert!(centroid > mp + 5.0 && mp.abs() < 5.0, "{centroid} {mp}");
+    // Mass scaling within a 5 % share: fewer steps, and a period longer by
+    // at most the square root of the added mass (Rayleigh's quotient).
+    let cell = |line: &str, k: usize| -> f64 {
+        let cell = line.split('|').nth(k).unwrap().trim();
+        cell.split(' ').next().unwrap().parse().unwrap()
+    };
+    let plain = row("| cantilever first period | no mass scaling |");
+    let scaled = row("| cantilever first period | mass_scaling, max_added_share = 0.05 |");
+    assert!(cell(&scaled, 7) < cell(&plain, 7), "{plain}\n{scaled}");
+    let ratio = cell(&scaled, 4) / cell(&plain, 4);
+    assert!(
+        ratio > 0.999 && ratio < 1.05f64.sqrt() * 1.001,
+        "{ratio}: {plain}\n{scaled}"
+    );
     let png = std::fs::read(dir.path().join("error-vs-time.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     assert!(png.len() > 10_000, "a real picture, not an empty canvas");
@@ -78,6 +93,7 @@ fn quick_example_study_compares_each_run_with_the_finest() {
         "## Blocks per member",
         "## Safety factor",
         "## Impact law",
+        "## Mass scaling",
         "| demolition debris reach | constant e=0.5",
         "cut short at 1 s",
         "examples.png",

@@ -230,7 +230,11 @@ impl Simulation {
         for (k, (t, saved)) in self.stages.iter_mut().zip(&s.stages).enumerate() {
             if let Err(e) = t.stage.restore(&saved.state) {
                 for (t, b) in self.stages.iter_mut().zip(&before).take(k) {
-                    let _ = t.stage.restore(b);
+                    t.stage.restore(b).map_err(|undo| {
+                        CheckpointError::Mismatch(format!(
+                            "{e}; and undoing the stages restored before it failed: {undo}"
+                        ))
+                    })?;
                 }
                 return Err(e);
             }

@@ -9,6 +9,7 @@
 use std::path::{Path, PathBuf};
 
 use super::{Case, ImpactLaw, Outcome, Problem, Settings, StudyError, intensity};
+use crate::dynamics::mass_scaling::MassScalingSpec;
 use crate::model::Model;
 use crate::pipeline::Simulation;
 use crate::record::RunStatus;
@@ -104,6 +105,15 @@ pub fn cases(quick: bool) -> Vec<Case> {
                 );
             }
         }
+        for share in [0.0, 0.05] {
+            add(
+                "mass scaling",
+                Settings {
+                    mass_scaling_share: share,
+                    ..base
+                },
+            );
+        }
         // The shaking table's frame stays up at this level: nothing to impact.
         if problem == Problem::Demolition {
             for step in [0.0, crate::pipeline::MAX_STEP] {
@@ -138,6 +148,8 @@ fn finer(varies: &str, a: &Settings, b: &Settings) -> bool {
         "lattice" => (a.moment_preserving, a.refinement) > (b.moment_preserving, b.refinement),
         // Single rate is the reference of the multi-rate contact solve.
         "contact step" => a.contact_max_step < b.contact_max_step,
+        // The run without added mass is the reference of the scaled one.
+        "mass scaling" => a.mass_scaling_share < b.mass_scaling_share,
         _ => a.impact_law == ImpactLaw::Concrete && b.impact_law != ImpactLaw::Concrete,
     }
 }
@@ -221,6 +233,10 @@ fn apply(scene: &mut Scene, s: &Settings) {
         scene.contact.restitution = RestitutionLaw::Constant(e);
     }
     scene.contact.max_step = s.contact_max_step;
+    scene.mass_scaling = (s.mass_scaling_share > 0.0).then_some(MassScalingSpec {
+        target_step: crate::pipeline::MAX_STEP,
+        max_added_share: s.mass_scaling_share,
+    });
     scene.text = format!(
         "{}\n# accuracy study: {}, end at {} s\n",
         scene.text,

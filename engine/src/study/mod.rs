@@ -40,6 +40,11 @@ pub struct Settings {
     /// `[contact] max_step_s`: the contact solve's longest step \[s\]; 0 for
     /// a solve on every step (single rate).
     pub contact_max_step: f64,
+    /// `[time_step] mass_scaling`: the most mass that may be added to a
+    /// member kind, as a share of its own mass, with the step raised as far
+    /// as that share allows (target: the 1 ms cap on any step); 0 for no
+    /// mass scaling.
+    pub mass_scaling_share: f64,
 }
 
 /// Restitution law of the impacts.
@@ -62,6 +67,7 @@ impl Settings {
         moment_preserving: true,
         impact_law: ImpactLaw::Concrete,
         contact_max_step: 0.0,
+        mass_scaling_share: 0.0,
     };
 
     /// The `[time_step]`, `[model]` and `[contact]` tables of these settings.
@@ -75,22 +81,38 @@ impl Settings {
             ImpactLaw::Concrete => "restitution = \"concrete\"".to_string(),
             ImpactLaw::Constant(e) => format!("restitution = \"constant\"\ne = {e}"),
         };
+        let mass_scaling = if self.mass_scaling_share > 0.0 {
+            format!(
+                "mass_scaling = {{ target_step_s = {:e}, max_added_share = {} }}\n",
+                crate::pipeline::MAX_STEP,
+                self.mass_scaling_share
+            )
+        } else {
+            String::new()
+        };
         format!(
-            "[time_step]\nsafety_factor = {}\n\n[model]\nlattice_refinement = {}\nspring_placement = \"{placement}\"\n\n[contact]\n{contact}\nmax_step_s = {:e}\n",
+            "[time_step]\nsafety_factor = {}\n{mass_scaling}\n[model]\nlattice_refinement = {}\nspring_placement = \"{placement}\"\n\n[contact]\n{contact}\nmax_step_s = {:e}\n",
             self.safety_factor, self.refinement, self.contact_max_step
         )
     }
 
     /// Short label of the settings, e.g. `sf 0.5, 4 blk, r1, mp, concrete e(v)`
-    /// (and the contact step where it is not every step).
+    /// (and the contact step where it is not every step, the mass scaling
+    /// where there is some).
     pub fn label(&self) -> String {
-        let contact = if self.contact_max_step > 0.0 {
+        let mut extra = if self.contact_max_step > 0.0 {
             format!(", contact step ≤ {} ms", self.contact_max_step * 1e3)
         } else {
             String::new()
         };
+        if self.mass_scaling_share > 0.0 {
+            extra.push_str(&format!(
+                ", mass scaling ≤ {} %",
+                self.mass_scaling_share * 100.0
+            ));
+        }
         format!(
-            "sf {}, {} blk, r{}, {}, {}{contact}",
+            "sf {}, {} blk, r{}, {}, {}{extra}",
             self.safety_factor,
             self.blocks_per_member,
             self.refinement,

@@ -16,7 +16,8 @@ pub enum Sweep {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Case {
     /// The choice this run varies (`"safety factor"`, `"blocks per member"`,
-    /// `"lattice"`, `"impact law"`, `"contact step"`), for grouping in the report.
+    /// `"lattice"`, `"impact law"`, `"contact step"`, `"mass scaling"`), for
+    /// grouping in the report.
     pub varies: &'static str,
     pub problem: Problem,
     pub settings: Settings,
@@ -127,6 +128,21 @@ pub fn cases(sweep: Sweep) -> Vec<Case> {
                 },
             );
         }
+    }
+
+    // Selective mass scaling: none against the step that a share of added
+    // mass allows, on the problem whose answer depends on the mass (the
+    // period; a static deflection and a free block's fall do not).
+    let shares: &[f64] = if quick { &[0.0, 0.05] } else { &[0.0, 0.05, 0.2] };
+    for &share in shares {
+        add(
+            "mass scaling",
+            Problem::CantileverPeriod,
+            Settings {
+                mass_scaling_share: share,
+                ..d
+            },
+        );
     }
     out
 }

@@ -37,7 +37,10 @@ pub fn execute(
     let io = |e: std::io::Error| format!("{}: {e}", dir.display());
     std::fs::create_dir_all(dir).map_err(io)?;
     // A result left by a different scene is stale: it goes first.
-    let _ = std::fs::remove_file(dir.join(result::RESULT_FILE));
+    match std::fs::remove_file(dir.join(result::RESULT_FILE)) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(io(e)),
+        _ => {}
+    }
     result::write_atomically(dir, result::SCENE_FILE, &spec.text).map_err(io)?;
     let mut sim = Simulation::new(scene, Model::from_scene(scene)).map_err(|e| e.to_string())?;
     let mut sinks: Vec<Box<dyn FrameSink>> = vec![Box::new(Histories {

@@ -244,7 +244,8 @@ impl Sweep {
             .unwrap_or("scene")
             .to_string();
         let named = vec![Seg::Key("scene".into()), Seg::Key("name".into())];
-        let _ = edit::set(&mut doc, &named, format!("{name} — {label}").into());
+        edit::set(&mut doc, &named, format!("{name} — {label}").into())
+            .map_err(|e| self.scene_origin.error(e))?;
         Ok(doc.to_string())
     }
 
