@@ -1,4 +1,4 @@
-// Instanced cuboids and the ground grid (DESIGN §6).
+// Instanced cuboids and the ground grid (docs/ARCHITECTURE.md, "The viewer").
 
 struct Globals {
     view_proj: mat4x4<f32>,
