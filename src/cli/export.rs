@@ -9,7 +9,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::Context;
-use engine::record::{Energies, Recording};
+use engine::record::{Energies, Overwrite, Recording};
+
+use super::outputs;
 
 #[derive(clap::Args, Debug)]
 pub struct ExportArgs {
@@ -22,6 +24,9 @@ pub struct ExportArgs {
     /// <name>.pvd, one .vtu of hexahedra per frame (docs/paraview.md).
     #[arg(long, visible_alias = "vtk", value_name = "DIR")]
     pub paraview: Option<PathBuf>,
+    /// Replace files an earlier export left (each once the new one is complete).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// File names written, in order.
@@ -30,11 +35,32 @@ pub const FILES: [&str; 4] = ["histories.csv", "events.csv", "summary.csv", "sto
 pub fn run(args: ExportArgs) -> anyhow::Result<ExitCode> {
     super::recording_check::check(&args.file, super::recording_check::Use::Read)?;
     let rec = Recording::open(&args.file).with_context(|| "cannot export the recording")?;
-    if let Some(dir) = &args.csv {
-        csv(&rec, dir)?;
+    let overwrite = outputs::overwrite(args.force);
+    let inputs = [args.file.clone()];
+    // Every name is checked before anything is written: a refusal leaves the
+    // folders as they were.
+    let csv_files: Option<Vec<PathBuf>> = args
+        .csv
+        .as_ref()
+        .map(|dir| FILES.iter().map(|name| dir.join(name)).collect());
+    if let Some(files) = &csv_files {
+        let refs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+        outputs::check(&refs, &inputs, overwrite)?;
     }
-    if let Some(dir) = &args.paraview {
-        let (pvd, frames) = super::paraview::export(&rec, dir)?;
+    let series = args
+        .paraview
+        .as_ref()
+        .map(|dir| super::paraview::Series::of(&rec, dir));
+    if let Some(series) = &series {
+        let files = series.files();
+        let refs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+        outputs::check(&refs, &inputs, overwrite)?;
+    }
+    if let (Some(dir), Some(files)) = (&args.csv, &csv_files) {
+        csv(&rec, dir, files, overwrite)?;
+    }
+    if let Some(series) = &series {
+        let (pvd, frames) = series.export(&rec, overwrite)?;
         println!(
             "wrote {} ({frames} time steps, {} blocks each)",
             pvd.display(),
@@ -44,20 +70,18 @@ pub fn run(args: ExportArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The CSV files of [`FILES`] in `dir`.
-fn csv(rec: &Recording, dir: &Path) -> anyhow::Result<()> {
+/// The CSV files of [`FILES`] in `dir` (`paths`: their paths there), each
+/// written under a temporary name and moved into place when complete.
+fn csv(rec: &Recording, dir: &Path, paths: &[PathBuf], overwrite: Overwrite) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let files = [histories(rec)?, events(rec)?, summary(rec), storeys(rec)?];
-    for (name, text) in FILES.iter().zip(files) {
-        let path = dir.join(name);
-        write(&path, &text)?;
+    let texts = [histories(rec)?, events(rec)?, summary(rec), storeys(rec)?];
+    for (path, text) in paths.iter().zip(texts) {
+        outputs::write_atomically(path, overwrite, |partial| {
+            Ok(std::fs::write(partial, &text)?)
+        })?;
         println!("wrote {}", path.display());
     }
     Ok(())
-}
-
-fn write(path: &Path, text: &str) -> anyhow::Result<()> {
-    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// Shortest text that reads back as the same `f64`.

@@ -14,6 +14,11 @@ use super::study::IntensityArgs;
 
 pub fn run(args: IntensityArgs) -> anyhow::Result<ExitCode> {
     let scene = engine::scene::load(&args.scene)?;
+    let overwrite = super::outputs::overwrite(args.force);
+    let inputs = super::outputs::scene_inputs(&args.scene, &scene);
+    if let Some(t) = &args.table {
+        super::outputs::check(&[t], &inputs, overwrite)?;
+    }
     std::fs::create_dir_all(&args.record_dir)
         .with_context(|| format!("cannot create {}", args.record_dir.display()))?;
     let stem = args
@@ -24,7 +29,7 @@ pub fn run(args: IntensityArgs) -> anyhow::Result<ExitCode> {
     let mut recorder = |header: &RecordingHeader, label: &str| {
         let path = args.record_dir.join(format!("{stem}-{label}.h5"));
         println!("running    {label} -> {}", path.display());
-        let r = Recorder::create(&path, header)?;
+        let r = Recorder::create_with(&path, header, overwrite)?;
         recorded.push(path);
         let progress = Progress::new(label, args.quiet);
         let progress = ProgressSink::new(progress, scene.end_time, header.output_interval);
@@ -40,7 +45,9 @@ pub fn run(args: IntensityArgs) -> anyhow::Result<ExitCode> {
         outcome.wall_seconds
     );
     if let Some(t) = &args.table {
-        std::fs::write(t, &md).with_context(|| format!("cannot write {}", t.display()))?;
+        super::outputs::write_atomically(t, overwrite, |partial| {
+            Ok(std::fs::write(partial, &md)?)
+        })?;
         println!("table      {}", t.display());
     }
     Ok(ExitCode::SUCCESS)

@@ -15,8 +15,9 @@
 
 use std::path::{Path, PathBuf};
 
+use super::outputs;
 use anyhow::Context;
-use engine::record::{Frame, ModelRecord, Recording};
+use engine::record::{Frame, ModelRecord, Overwrite, Recording};
 use glam::{DQuat, DVec3};
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
@@ -56,31 +57,71 @@ pub fn corners(half: [f64; 3], centre: [f64; 3], q: [f64; 4]) -> [[f64; 3]; 8] {
     CORNERS.map(|s| (c + rotation * (DVec3::from_array(s) * h)).to_array())
 }
 
-/// Writes `DIR/<stem>.pvd` and `DIR/<stem>_NNNNN.vtu`, one per frame; returns
-/// the collection's path and the number of frames.
-pub fn export(rec: &Recording, dir: &Path) -> anyhow::Result<(PathBuf, usize)> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let stem = rec
-        .path()
-        .file_stem()
-        .map_or("recording".into(), |s| s.to_string_lossy().into_owned());
-    let model = &rec.header().model;
-    let mut steps = Vec::with_capacity(rec.frame_count());
-    for index in 0..rec.frame_count() {
-        let frame = rec.frame(index)?;
-        let name = format!("{stem}_{index:05}.vtu");
-        let path = dir.join(&name);
-        grid(model, &frame)
-            .export(&path)
-            .with_context(|| format!("cannot write {}", path.display()))?;
-        steps.push((frame.time, name));
+/// A recording's time series in a folder: `DIR/<stem>.pvd` and
+/// `DIR/<stem>_NNNNN.vtu`, one per frame.
+pub struct Series {
+    dir: PathBuf,
+    stem: String,
+    frames: usize,
+}
+
+impl Series {
+    pub fn of(rec: &Recording, dir: &Path) -> Series {
+        Series {
+            dir: dir.to_path_buf(),
+            stem: rec
+                .path()
+                .file_stem()
+                .map_or("recording".into(), |s| s.to_string_lossy().into_owned()),
+            frames: rec.frame_count(),
+        }
     }
-    let pvd = dir.join(format!("{stem}.pvd"));
-    let file =
-        std::fs::File::create(&pvd).with_context(|| format!("cannot write {}", pvd.display()))?;
-    collection(std::io::BufWriter::new(file), &steps)
-        .with_context(|| format!("cannot write {}", pvd.display()))?;
-    Ok((pvd, steps.len()))
+
+    fn grid_name(&self, index: usize) -> String {
+        format!("{}_{index:05}.vtu", self.stem)
+    }
+
+    fn collection_path(&self) -> PathBuf {
+        self.dir.join(format!("{}.pvd", self.stem))
+    }
+
+    /// Every file the export writes, the collection last.
+    pub fn files(&self) -> Vec<PathBuf> {
+        (0..self.frames)
+            .map(|k| self.dir.join(self.grid_name(k)))
+            .chain([self.collection_path()])
+            .collect()
+    }
+
+    /// Writes the grids and then the collection, each under a temporary name
+    /// moved into place when complete (so a stopped export never leaves a
+    /// collection naming grids it did not write); returns the collection's
+    /// path and the number of frames.
+    pub fn export(
+        &self,
+        rec: &Recording,
+        overwrite: Overwrite,
+    ) -> anyhow::Result<(PathBuf, usize)> {
+        let dir = &self.dir;
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        let model = &rec.header().model;
+        let mut steps = Vec::with_capacity(self.frames);
+        for index in 0..self.frames {
+            let frame = rec.frame(index)?;
+            let name = self.grid_name(index);
+            outputs::write_atomically(&dir.join(&name), overwrite, |partial| {
+                Ok(grid(model, &frame).export(partial)?)
+            })?;
+            steps.push((frame.time, name));
+        }
+        let pvd = self.collection_path();
+        outputs::write_atomically(&pvd, overwrite, |partial| {
+            let mut out = std::io::BufWriter::new(std::fs::File::create(partial)?);
+            collection(&mut out, &steps)?;
+            Ok(std::io::Write::flush(&mut out)?)
+        })?;
+        Ok((pvd, steps.len()))
+    }
 }
 
 /// One frame as an unstructured grid of hexahedra with the cell arrays.

@@ -9,6 +9,7 @@ use anyhow::Context;
 
 use engine::study::{self, Case, ExampleSource, Outcome, Sweep};
 
+use super::outputs;
 use super::plot;
 use super::progress::Progress;
 
@@ -49,6 +50,10 @@ pub struct IntensityArgs {
     /// No progress (bar on a terminal, plain lines otherwise).
     #[arg(short, long)]
     pub quiet: bool,
+    /// Replace recordings and the table an earlier study left (each once the
+    /// new one is complete).
+    #[arg(long)]
+    pub force: bool,
 }
 
 #[derive(clap::Args, Debug)]
@@ -77,6 +82,10 @@ pub struct AccuracyArgs {
     /// No progress (bar on a terminal, plain lines otherwise).
     #[arg(short, long)]
     pub quiet: bool,
+    /// Replace the report and plot an earlier study left in the folder (each
+    /// once the new one is complete).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Names of the plots beside the reports.
@@ -91,8 +100,16 @@ pub fn run(cmd: StudyCommand) -> anyhow::Result<ExitCode> {
 }
 
 fn accuracy(args: AccuracyArgs) -> anyhow::Result<ExitCode> {
-    // Fail before the sweep, not after it, if the plot cannot have text.
+    // Fail before the sweep, not after it, if the plot cannot have text or
+    // the report would replace an earlier one without --force.
     let font = plot::load_font()?;
+    let (report, png) = if args.examples {
+        (args.out.join("examples.md"), args.out.join(EXAMPLES_PLOT))
+    } else {
+        (args.out.join("README.md"), args.out.join(PLOT))
+    };
+    let overwrite = outputs::overwrite(args.force);
+    outputs::check(&[&report, &png], &[], overwrite)?;
     let cases = if args.examples {
         study::examples::cases(args.quick)
     } else if args.quick {
@@ -155,33 +172,24 @@ fn accuracy(args: AccuracyArgs) -> anyhow::Result<ExitCode> {
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     let command = format!(
-        "cargo run --release --bin rubble -- study accuracy{}{} -o {}",
+        "cargo run --release --bin rubble -- study accuracy{}{} -o {}{}",
         if args.examples { " --examples" } else { "" },
         if args.quick { " --quick" } else { "" },
-        args.out.display()
+        args.out.display(),
+        if args.force { " --force" } else { "" }
     );
-    let (md, report, png) = if args.examples {
+    let md = if args.examples {
         study::examples::against_finest(&mut runs);
-        (
-            study::report::examples_markdown(
-                &runs,
-                args.quick,
-                &command,
-                &machine(),
-                EXAMPLES_PLOT,
-            ),
-            args.out.join("examples.md"),
-            args.out.join(EXAMPLES_PLOT),
-        )
+        study::report::examples_markdown(&runs, args.quick, &command, &machine(), EXAMPLES_PLOT)
     } else {
-        (
-            study::report::markdown(&runs, &command, &machine(), PLOT),
-            args.out.join("README.md"),
-            args.out.join(PLOT),
-        )
+        study::report::markdown(&runs, &command, &machine(), PLOT)
     };
-    std::fs::write(&report, md).with_context(|| format!("cannot write {}", report.display()))?;
-    plot::error_against_time(&runs, &png, font)?;
+    outputs::write_atomically(&report, overwrite, |partial| {
+        Ok(std::fs::write(partial, md)?)
+    })?;
+    outputs::write_atomically(&png, overwrite, |partial| {
+        plot::error_against_time(&runs, partial, font)
+    })?;
     println!(
         "{} runs in {:.0} s; wrote {} and {}",
         runs.len(),

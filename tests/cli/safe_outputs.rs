@@ -264,3 +264,78 @@ fn a_model_too_large_is_refused_with_its_memory_before_generation() {
     );
     assert!(!dir.path().join("tower.h5").exists());
 }
+
+/// Exports and study reports follow the rule of recordings and pictures:
+/// nothing an earlier command left is replaced without `--force`, every file
+/// is checked before the first is written, and no temporary file stays.
+#[test]
+fn exports_and_reports_are_never_written_over_earlier_ones_without_force() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = portal(dir.path(), 0.05);
+    let rec = dir.path().join("run.h5");
+    succeed(&mut run_to(&scene, &rec));
+    let (csv, pv) = (dir.path().join("csv"), dir.path().join("pv"));
+    let export = |extra: &[&str]| {
+        rubble()
+            .arg("export")
+            .arg(&rec)
+            .arg("--csv")
+            .arg(&csv)
+            .arg("--paraview")
+            .arg(&pv)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    assert!(export(&[]).status.success());
+    // One file of the ParaView series already there: the CSV files are not
+    // touched either, since every name is checked first.
+    std::fs::write(csv.join("events.csv"), "mine").unwrap();
+    std::fs::remove_file(csv.join("summary.csv")).unwrap();
+    let out = export(&[]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stderr(&out).contains("--force"), "{}", stderr(&out));
+    assert_eq!(
+        std::fs::read_to_string(csv.join("events.csv")).unwrap(),
+        "mine"
+    );
+    assert!(
+        !csv.join("summary.csv").exists(),
+        "written before the refusal"
+    );
+    assert!(export(&["--force"]).status.success());
+    assert!(
+        std::fs::read_to_string(csv.join("events.csv"))
+            .unwrap()
+            .starts_with("time")
+    );
+    for folder in [&csv, &pv] {
+        for e in std::fs::read_dir(folder).unwrap() {
+            let name = e.unwrap().file_name().to_string_lossy().into_owned();
+            assert!(
+                !name.contains(".partial"),
+                "{name} left in {}",
+                folder.display()
+            );
+        }
+    }
+    // A study report already in its folder is kept, before any case runs.
+    let study = dir.path().join("study");
+    std::fs::create_dir(&study).unwrap();
+    std::fs::write(study.join("README.md"), "earlier study").unwrap();
+    let out = rubble()
+        .args(["study", "accuracy", "--quick", "-q", "-o"])
+        .arg(&study)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stderr(&out).contains("--force"), "{}", stderr(&out));
+    assert!(
+        String::from_utf8_lossy(&out.stdout).is_empty(),
+        "no case ran"
+    );
+    assert_eq!(
+        std::fs::read_to_string(study.join("README.md")).unwrap(),
+        "earlier study"
+    );
+}

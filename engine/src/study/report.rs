@@ -33,10 +33,9 @@ pub fn setting_of(case: &Case) -> String {
             format!("max_step_s = {}", s.contact_max_step)
         }
         "contact step" => "every step (single rate)".to_string(),
-        "mass scaling" if s.mass_scaling_share > 0.0 => format!(
-            "mass_scaling, max_added_share = {}",
-            s.mass_scaling_share
-        ),
+        "mass scaling" if s.mass_scaling_share > 0.0 => {
+            format!("mass_scaling, max_added_share = {}", s.mass_scaling_share)
+        }
         "mass scaling" => "no mass scaling".to_string(),
         _ => s.label(),
     }

@@ -133,7 +133,11 @@ pub fn cases(sweep: Sweep) -> Vec<Case> {
     // Selective mass scaling: none against the step that a share of added
     // mass allows, on the problem whose answer depends on the mass (the
     // period; a static deflection and a free block's fall do not).
-    let shares: &[f64] = if quick { &[0.0, 0.05] } else { &[0.0, 0.05, 0.2] };
+    let shares: &[f64] = if quick {
+        &[0.0, 0.05]
+    } else {
+        &[0.0, 0.05, 0.2]
+    };
     for &share in shares {
         add(
             "mass scaling",
