@@ -236,6 +236,34 @@ fn an_undamaged_recording_is_read_by_every_command() {
     }
 }
 
+/// Strings in a damaged file need not be UTF-8: a member label with a byte
+/// that is not (the case a random seed found: the CSV export then built an
+/// invalid `str` from it and aborted) is read as text with a replacement
+/// character by every command.
+#[test]
+fn a_label_that_is_not_utf8_is_read_by_every_command() {
+    let fx = fixture();
+    let mut bytes = fx.good.clone();
+    let heap = global_heap(&bytes);
+    let at = heap.start
+        + bytes[heap.clone()]
+            .windows(22)
+            .position(|w| w == b"column C(0,0) storey 1")
+            .expect("the member labels are in the global heap");
+    bytes[at + 1] = 0xFF;
+    let bad = fx.dir.path().join("label.h5");
+    std::fs::write(&bad, &bytes).unwrap();
+    let out_dir = fx.dir.path().join("out");
+    let mut commands = commands(&fx, &bad, &out_dir);
+    commands.truncate(4);
+    for (name, mut cmd) in commands {
+        let out = cmd.output().unwrap();
+        assert_eq!(judge(&out, &bad, &name), Outcome::Read, "{name}");
+    }
+    let events = std::fs::read_to_string(out_dir.join("csv/events.csv")).unwrap();
+    assert!(events.contains("c\u{FFFD}lumn"), "{events}");
+}
+
 /// A check that does not finish in its time limit is stopped, and the file
 /// refused as damaged: what a file on which libhdf5 loops gets (one case in
 /// about 200 of the global-heap flips below).

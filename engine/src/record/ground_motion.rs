@@ -113,7 +113,11 @@ pub fn read(file: &hdf5::File) -> Option<AppliedGroundMotion> {
     let floats = |name: &str| g.attr(name).ok()?.read_raw::<f64>().ok();
     let strings = |name: &str| -> Option<Vec<String>> {
         let v = g.attr(name).ok()?.read_raw::<VarLenUnicode>().ok()?;
-        Some(v.iter().map(|s| s.as_str().to_owned()).collect())
+        Some(
+            v.iter()
+                .map(|s| super::layout::text(s.as_bytes()))
+                .collect(),
+        )
     };
     let (records, units, formats) = (strings("records")?, strings("units")?, strings("formats")?);
     let (dt, peak, pga) = (
@@ -158,7 +162,10 @@ pub fn read(file: &hdf5::File) -> Option<AppliedGroundMotion> {
             .attr("baseline")
             .ok()
             .and_then(|a| a.read_scalar::<VarLenUnicode>().ok())
-            .map_or_else(|| "end-at-rest".to_string(), |s| s.as_str().to_owned()),
+            .map_or_else(
+                || "end-at-rest".to_string(),
+                |s| super::layout::text(s.as_bytes()),
+            ),
         record_from: scalar("record_from").unwrap_or(0.0),
         samples: read_samples(&g),
     })

@@ -6,7 +6,7 @@
 
 use hdf5::{Dataset, File, Group};
 
-use super::layout::{NameString, fixed_string, growing_plain, write_units};
+use super::layout::{NameString, fixed_string, growing_plain, text, write_units};
 
 /// Why a load stage ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -186,10 +186,11 @@ pub fn read(file: &File) -> Result<Vec<LoadStageRecord>, String> {
         .zip(end)
         .zip(reasons)
         .map(|(((name, start), end), reason)| {
-            let reason = EndReason::from_name(reason.as_str())
-                .ok_or_else(|| format!("unknown end reason \"{}\"", reason.as_str()))?;
+            let reason = text(reason.as_bytes());
+            let reason = EndReason::from_name(&reason)
+                .ok_or_else(|| format!("unknown end reason \"{reason}\""))?;
             Ok(LoadStageRecord {
-                name: name.as_str().to_owned(),
+                name: text(name.as_bytes()),
                 start,
                 end,
                 reason,

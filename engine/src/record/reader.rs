@@ -514,8 +514,9 @@ impl Reader<'_> {
         let format = attr
             .read_scalar::<VarLenUnicode>()
             .map_err(|_| not_rubble("its `format` attribute is not a string".into()))?;
-        if format.as_str() != l::FORMAT {
-            return Err(not_rubble(format!("its format is \"{}\"", format.as_str())));
+        let format = l::text(format.as_bytes());
+        if format != l::FORMAT {
+            return Err(not_rubble(format!("its format is \"{format}\"")));
         }
         let version = self
             .file
@@ -536,7 +537,7 @@ impl Reader<'_> {
         self.file
             .attr(name)
             .and_then(|a| a.read_scalar::<VarLenUnicode>())
-            .map(|s| s.as_str().to_owned())
+            .map(|s| l::text(s.as_bytes()))
             .map_err(|e| self.hdf5(&format!("attribute `{name}`"), e))
     }
 
@@ -568,12 +569,12 @@ impl Reader<'_> {
             .attr(l::ATTR_OUTPUT_INTERVAL)
             .and_then(|a| a.read_scalar::<f64>())
             .map_err(|e| self.hdf5("attribute `output_interval`", e))?;
-        let scene_text = self
-            .dataset(l::SCENE)?
-            .read_scalar::<VarLenUnicode>()
-            .map_err(|e| self.hdf5("dataset `scene`", e))?
-            .as_str()
-            .to_owned();
+        let scene_text = l::text(
+            self.dataset(l::SCENE)?
+                .read_scalar::<VarLenUnicode>()
+                .map_err(|e| self.hdf5("dataset `scene`", e))?
+                .as_bytes(),
+        );
         Ok(RecordingHeader {
             scene_name,
             scene_text,
@@ -668,7 +669,7 @@ impl Reader<'_> {
             .map(|i| {
                 Ok(MemberRecord {
                     kind: member_kind(kind[i], &format!("member {i}"))?,
-                    label: labels[i].as_str().to_owned(),
+                    label: l::text(labels[i].as_bytes()),
                 })
             })
             .collect::<Result<Vec<_>>>()?;
@@ -737,17 +738,14 @@ impl Reader<'_> {
         };
         let first = |name: &str| -> Result<f64> { self.first::<f64>(&all(name)?, name) };
         let message: MessageString = self.first(&all(l::SUMMARY_MESSAGE)?, l::SUMMARY_MESSAGE)?;
-        let status = match status.as_str() {
+        let message = l::text(message.as_bytes());
+        let status = match l::text(status.as_bytes()).as_str() {
             l::STATUS_COMPLETED => RunStatus::Completed,
             l::STATUS_INTERRUPTED => RunStatus::Interrupted {
                 time: first(l::SUMMARY_INTERRUPTED_AT)?,
             },
-            l::STATUS_NON_FINITE => RunStatus::NonFinite {
-                message: message.as_str().to_owned(),
-            },
-            l::STATUS_RECORDING_FAILED => RunStatus::RecordingFailed {
-                message: message.as_str().to_owned(),
-            },
+            l::STATUS_NON_FINITE => RunStatus::NonFinite { message },
+            l::STATUS_RECORDING_FAILED => RunStatus::RecordingFailed { message },
             other => return Err(self.malformed(format!("summary status \"{other}\""))),
         };
         let names: Vec<NameString> = self.all(&all(l::STAGE_NAME)?, l::STAGE_NAME)?;
@@ -758,7 +756,7 @@ impl Reader<'_> {
             .zip(seconds)
             .zip(calls)
             .map(|((name, seconds), calls)| StageTiming {
-                name: name.as_str().to_owned(),
+                name: l::text(name.as_bytes()),
                 seconds,
                 calls,
             })
@@ -768,7 +766,7 @@ impl Reader<'_> {
         let metrics = names
             .iter()
             .zip(values)
-            .map(|(name, value)| (name.as_str().to_owned(), value))
+            .map(|(name, value)| (l::text(name.as_bytes()), value))
             .collect();
         // Recordings from before the debris map have no such group.
         let debris = match self.file.dataset(l::DEBRIS_GRID) {
