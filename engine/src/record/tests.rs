@@ -641,6 +641,21 @@ fn broken_recording(dir: &Path, break_it: impl FnOnce(&hdf5::File)) -> PathBuf {
     let file = hdf5::File::open_rw(&path).unwrap();
     break_it(&file);
     file.close().unwrap();
+    // The write handle's file lock has once (in many runs, with other tests
+    // using libhdf5 in parallel threads) outlived its close for a moment:
+    // wait for it, so that the reader under test sees the closed file.
+    for _ in 0..100 {
+        match hdf5::File::open(&path) {
+            Ok(f) => {
+                f.close().unwrap();
+                break;
+            }
+            Err(e) if e.to_string().contains("unable to lock file") => {
+                std::thread::sleep(std::time::Duration::from_millis(20));
+            }
+            Err(e) => panic!("{}: {e}", path.display()),
+        }
+    }
     path
 }
 
