@@ -102,13 +102,10 @@ pub fn concrete_spring(
     hs: &mut ShearHistory,
     state: &mut SpringState,
 ) -> ([f64; 3], f64) {
-    let (fn_, en) = normal.force(d[0], h, state);
-    if state.is_removed() {
-        return ([0.0; 3], 0.0);
-    }
+    let normal = normal.force(d[0], h, state);
+    // Friction only once cracked.
     let cracked = *state == SpringState::Cracked;
-    let (fs, es) = shear.force([d[1], d[2]], fn_, cracked, hs);
-    ([fn_, fs[0], fs[1]], en + es)
+    with_shear(normal, shear, d, cracked, hs, state)
 }
 
 /// A reinforcement spring: the bar's normal law, then dowel action.
@@ -121,11 +118,25 @@ pub fn steel_spring(
     hs: &mut ShearHistory,
     state: &mut SpringState,
 ) -> ([f64; 3], f64) {
-    let (fn_, en) = normal.force(d[0], h, state);
+    let normal = normal.force(d[0], h, state);
+    with_shear(normal, shear, d, false, hs, state)
+}
+
+/// The shear of a spring whose normal law gave `(force, energy)`: none once
+/// the normal law removed it, else the shear law on that normal force.
+#[inline]
+fn with_shear(
+    (fn_, en): (f64, f64),
+    shear: &ShearLaw,
+    d: [f64; 3],
+    cracked: bool,
+    hs: &mut ShearHistory,
+    state: &SpringState,
+) -> ([f64; 3], f64) {
     if state.is_removed() {
         return ([0.0; 3], 0.0);
     }
-    let (fs, es) = shear.force([d[1], d[2]], fn_, false, hs);
+    let (fs, es) = shear.force([d[1], d[2]], fn_, cracked, hs);
     ([fn_, fs[0], fs[1]], en + es)
 }
 

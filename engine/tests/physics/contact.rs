@@ -56,12 +56,7 @@ fn flat_drop_rebounds_to_e_squared_of_its_height() {
         let t = &w.w().contact.totals;
         assert!(w.w().bodies.blocks.position[0].xy().norm() < 1e-6);
         assert!(t.impact_loss > 0.0 && t.cap_hits == 0);
-        let lost = t.impact_loss + t.friction_loss - t.correction_work;
-        assert!(
-            (e0 - w.energy() - lost).abs() < 1e-3 * lost,
-            "{e0} {} {lost}",
-            w.energy()
-        );
+        w.assert_contact_balance(e0);
     }
 }
 

@@ -52,12 +52,7 @@ fn drop_rebounds_to_e_squared_with_the_longer_contact_step() {
         "{} solves in {steps} steps",
         t.broad_phase_runs
     );
-    let lost = t.impact_loss + t.friction_loss - t.correction_work;
-    assert!(
-        (e0 - w.energy() - lost).abs() < 1e-3 * lost,
-        "{e0} {} {lost}",
-        w.energy()
-    );
+    w.assert_contact_balance(e0);
 }
 
 /// A pile of ten blocks stays where it was put, without spin, for 3 s, with

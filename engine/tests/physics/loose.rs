@@ -129,6 +129,19 @@ impl Loose {
         self.w().kinetic_energy() + self.w().potential_energy()
     }
 
+    /// Asserts the contact energy balance since the start (energy `e0`): what
+    /// the blocks lost is what the impacts and friction took, less the
+    /// position correction's work, within 0.1 % of it.
+    pub fn assert_contact_balance(&self, e0: f64) {
+        let t = &self.w().contact.totals;
+        let lost = t.impact_loss + t.friction_loss - t.correction_work;
+        assert!(
+            (e0 - self.energy() - lost).abs() < 1e-3 * lost,
+            "{e0} {} {lost}",
+            self.energy()
+        );
+    }
+
     /// Largest energy allowed: the start plus what velocity Verlet shows at
     /// rest. A resting block leaves each step at ½gΔt upward (the contact
     /// impulse of a whole step comes after the second half-kick), so its
