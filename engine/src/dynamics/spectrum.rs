@@ -7,7 +7,7 @@
 //! body-frame angular velocity about the principal axes) the relative motion
 //! of the two points is `J_b q_b − J_a q_a`, `J = [I, −R [r]×]`, and the
 //! stiffness is the sum of `Jᵀ K J` over the springs. Mass-normalised by
-//! `M^{-1/2}`, its largest eigenvalue is `ω_max²`, found by power iteration on
+//! `M^{-1/2}`, its largest eigenvalue is `ω_max²`, found by Lanczos iteration on
 //! the spring list (no matrix is stored); Verlet's true critical step is then
 //! `2 / ω_max`. Foundations (kinematic blocks) hold their points fixed.
 
@@ -144,31 +144,60 @@ impl Stiffness {
         m
     }
 
-    /// Largest eigenvalue `ω_max²` [1/s²] by power iteration, to a relative
-    /// change under `tol` between iterations (or `max_iter` iterations). The
-    /// Rayleigh quotient approaches the largest eigenvalue from below.
-    pub fn largest_eigenvalue(&self, tol: f64, max_iter: usize) -> f64 {
+    /// Largest eigenvalue `ω_max²` [1/s²] by Lanczos iteration with full
+    /// reorthogonalisation, to a residual `‖K y − θ y‖` of the largest Ritz
+    /// pair under `tol θ` (or `max_steps` steps). The largest Ritz value
+    /// approaches the largest eigenvalue from below, and the residual bounds
+    /// its distance to an eigenvalue: unlike the change of a power iteration's
+    /// Rayleigh quotient, which stalls short of the answer when the highest
+    /// modes lie close together.
+    pub fn largest_eigenvalue(&self, tol: f64, max_steps: usize) -> f64 {
         if self.n == 0 || self.links.is_empty() {
             return 0.0;
         }
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let steps = max_steps.clamp(1, self.n);
         // A start with a part along every mode: deterministic, not symmetric.
-        let mut x: Vec<f64> = (0..self.n)
+        let mut q: Vec<f64> = (0..self.n)
             .map(|i| 1.0 + ((i * 7919) % 1013) as f64 / 1013.0)
             .collect();
-        let mut y = vec![0.0; self.n];
-        let mut lambda = 0.0;
-        for _ in 0..max_iter {
-            let norm = x.iter().map(|v| v * v).sum::<f64>().sqrt();
-            x.iter_mut().for_each(|v| *v /= norm);
-            self.apply(&x, &mut y);
-            let next: f64 = x.iter().zip(&y).map(|(a, b)| a * b).sum();
-            std::mem::swap(&mut x, &mut y);
-            let done = (next - lambda).abs() <= tol * next.abs();
-            lambda = next;
-            if done {
-                break;
+        let norm = dot(&q, &q).sqrt();
+        q.iter_mut().for_each(|v| *v /= norm);
+        let mut basis: Vec<Vec<f64>> = Vec::with_capacity(steps);
+        let (mut alpha, mut beta) = (Vec::with_capacity(steps), Vec::with_capacity(steps));
+        let mut w = vec![0.0; self.n];
+        let mut theta = 0.0;
+        for j in 0..steps {
+            self.apply(&q, &mut w);
+            alpha.push(dot(&q, &w));
+            basis.push(q);
+            // Twice against the whole basis: the three-term recurrence alone
+            // loses orthogonality as soon as a Ritz value converges.
+            for _ in 0..2 {
+                for v in &basis {
+                    let c = dot(&w, v);
+                    w.iter_mut().zip(v).for_each(|(x, y)| *x -= c * y);
+                }
             }
+            let b = dot(&w, &w).sqrt();
+            let last = j + 1 == steps;
+            if j % 8 == 7 || last || b == 0.0 {
+                let t = nalgebra::DMatrix::from_fn(j + 1, j + 1, |r, c| match r.abs_diff(c) {
+                    0 => alpha[r],
+                    1 => beta[r.min(c)],
+                    _ => 0.0,
+                });
+                let eig = t.symmetric_eigen();
+                let top = eig.eigenvalues.imax();
+                theta = eig.eigenvalues[top];
+                let residual = b * eig.eigenvectors[(j, top)].abs();
+                if residual <= tol * theta.abs() || b == 0.0 {
+                    break;
+                }
+            }
+            beta.push(b);
+            q = w.iter().map(|x| x / b).collect();
         }
-        lambda
+        theta
     }
 }

@@ -1,5 +1,5 @@
 //! The stability estimate against the real highest frequency: the largest
-//! eigenvalue of the assembled mass-normalised stiffness (power iteration,
+//! eigenvalue of the assembled mass-normalised stiffness (Lanczos iteration,
 //! checked against a dense eigen-solver) gives Verlet's true critical step
 //! `2 / ω_max`; the per-block bound must never be above it. Prints how
 //! conservative the bound is (the table in docs/validation.md).
@@ -20,8 +20,8 @@ fn bundled(name: &str) -> Simulation {
 }
 
 /// The bundled scenes checked, as built at t = 0 (before any removal event).
-/// `frame-10storey-elcentro.toml` (10 560 coordinates) is left out: its power
-/// iteration alone takes about 19 s in the test profile.
+/// `frame-10storey-elcentro.toml` (10 560 coordinates) is left out for the
+/// suite's time.
 const BUNDLED: [&str; 8] = [
     "column.toml",
     "portal-frame.toml",
@@ -70,17 +70,17 @@ beam_section = "beam"
     ))
 }
 
-/// (estimated, true) critical steps of `sim` [s], the true one by power
-/// iteration, and the dense solver's when the model is small.
+/// (estimated, true) critical steps of `sim` [s], the true one by Lanczos
+/// iteration, checked against the dense solver's when the model is small.
 fn steps(sim: &Simulation) -> (f64, f64) {
     let estimate = sim.estimate().critical;
     let k = Stiffness::of(&sim.world);
-    let lambda = k.largest_eigenvalue(1e-10, 200_000);
+    let lambda = k.largest_eigenvalue(1e-10, 2_000);
     if k.dimension() <= 800 {
         let exact = k.dense().symmetric_eigen().eigenvalues.max();
         assert!(
-            (lambda - exact).abs() <= 1e-4 * exact,
-            "power iteration {lambda} against {exact}"
+            (lambda - exact).abs() <= 1e-8 * exact,
+            "Lanczos {lambda} against {exact}"
         );
     }
     (estimate, 2.0 / lambda.sqrt())
@@ -102,6 +102,12 @@ fn the_per_block_bound_is_never_above_the_true_critical_step() {
             frame(s, b, n, 500, 600),
         ));
     }
+    // Highest modes close together: a power iteration stopped on the change
+    // of its Rayleigh quotient ended 1.1e-4 short of the dense solver here.
+    cases.push((
+        "2-storey 1-bay frame, 2 blocks/member, 499 mm columns, 709 mm beams".into(),
+        frame(2, 1, 2, 499, 709),
+    ));
     for (name, sim) in &cases {
         let (estimate, truth) = steps(sim);
         let ratio = estimate / truth;
