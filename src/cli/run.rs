@@ -287,8 +287,38 @@ pub fn print_header(name: &str, sim: &Simulation) {
             .map(|b| format!(", set by {}", w.describe_block(b)))
             .unwrap_or_default()
     );
+    print_step_levels(&sim.step_levels());
     println!("stages     {}", sim.stage_names().join(" -> "));
     super::applied_motion::print(sim.header().ground_motion.as_ref());
+}
+
+/// The blocks by their own critical step, in octaves of the model's, and the
+/// bond work left if each interface stepped at its finer block's rate.
+fn print_step_levels(levels: &engine::dynamics::step_levels::StepLevels) {
+    let last = levels.blocks.len() - 1;
+    let bins: Vec<String> = levels
+        .blocks
+        .iter()
+        .zip(&levels.springs)
+        .enumerate()
+        .filter(|(_, (b, s))| **b + **s > 0)
+        .map(|(k, (b, s))| {
+            let at = if k == last {
+                format!("≥{}×", 1u32 << k)
+            } else {
+                format!("{}–{}×", 1u32 << k, 1u32 << (k + 1))
+            };
+            format!("{at}: {b} blocks, {s} springs")
+        })
+        .collect();
+    if bins.is_empty() {
+        return;
+    }
+    println!(
+        "own steps  {} (multi-rate bonds would do {:.1} % of the spring updates)",
+        bins.join("; "),
+        100.0 * levels.bond_work_share()
+    );
 }
 
 /// The debris figures and the top-view debris map next to the recording, for

@@ -2,4 +2,5 @@
 
 pub mod mass_scaling;
 pub mod spectrum;
+pub mod step_levels;
 pub mod timestep;

@@ -90,6 +90,21 @@ pub fn block_omega(w: &World, blk: usize) -> f64 {
     (2.0 * block_omega2(w, blk)).max(0.0).sqrt()
 }
 
+/// Critical step of dynamic block `blk` alone, with its neighbours held, for
+/// dashpot coefficient `beta` \[s\]; `None` for a foundation, a removed block
+/// or one without springs.
+pub fn block_step(w: &World, blk: usize, beta: f64) -> Option<f64> {
+    if w.bodies.blocks.kinematic[blk] || w.bodies.removed[blk] {
+        return None;
+    }
+    let omega = block_omega(w, blk);
+    if omega <= 0.0 {
+        return None;
+    }
+    let xi = 0.5 * beta * omega;
+    Some(2.0 / omega * ((1.0 + xi * xi).sqrt() - xi))
+}
+
 /// Critical step over all dynamic blocks, for dashpot coefficient `beta` \[s\].
 pub fn estimate(w: &World, beta: f64) -> StepEstimate {
     let mut best = StepEstimate {
@@ -97,16 +112,9 @@ pub fn estimate(w: &World, beta: f64) -> StepEstimate {
         limiting_block: None,
     };
     for blk in 0..w.bodies.blocks.len() {
-        if w.bodies.blocks.kinematic[blk] || w.bodies.removed[blk] {
-            continue;
-        }
-        let omega = block_omega(w, blk);
-        if omega <= 0.0 {
-            continue;
-        }
-        let xi = 0.5 * beta * omega;
-        let dt = 2.0 / omega * ((1.0 + xi * xi).sqrt() - xi);
-        if dt < best.critical {
+        if let Some(dt) = block_step(w, blk, beta)
+            && dt < best.critical
+        {
             best = StepEstimate {
                 critical: dt,
                 limiting_block: Some(blk),

@@ -392,6 +392,12 @@ impl Simulation {
         self.estimate
     }
 
+    /// The blocks' own critical steps in octaves of the model's, at the
+    /// current state (what a multi-rate step could save).
+    pub fn step_levels(&self) -> crate::dynamics::step_levels::StepLevels {
+        crate::dynamics::step_levels::of(&self.world, self.beta)
+    }
+
     fn choose_step(&self) -> Result<f64, SceneError> {
         let crit = self.estimate.critical;
         match &self.time_step {

@@ -142,3 +142,45 @@ proptest! {
         prop_assert!(estimate <= truth * (1.0 + 1e-9), "{estimate} > {truth}");
     }
 }
+
+/// A column of equal blocks: every block's own step is within an octave of
+/// the model's (the top block, with one interface, is about √2 above), so a
+/// multi-rate step would save nothing; the frame cut at its joints has its
+/// small joint blocks at the model's step and member blocks octaves above,
+/// and every block and live spring is counted once, the limiting block at
+/// level 0.
+#[test]
+fn step_levels_count_each_block_and_spring_once() {
+    let column = bundled("column.toml");
+    let levels = column.step_levels();
+    let dynamic = |sim: &Simulation| {
+        let b = &sim.world.bodies;
+        (0..b.blocks.len())
+            .filter(|&i| !b.blocks.kinematic[i] && !b.removed[i])
+            .count()
+    };
+    let live = |sim: &Simulation| -> usize {
+        let ifs = &sim.world.topology.interfaces;
+        (0..ifs.len())
+            .filter(|&i| ifs.active[i])
+            .map(|i| ifs.alive[i] as usize)
+            .sum()
+    };
+    assert_eq!(levels.blocks[0], dynamic(&column), "{levels:?}");
+    assert_eq!(levels.springs[0], live(&column), "{levels:?}");
+    assert_eq!(levels.bond_work_share(), 1.0);
+    assert_eq!(levels.critical, column.estimate().critical);
+
+    let frame = bundled("frame-3storey-bcj.toml");
+    let levels = frame.step_levels();
+    assert_eq!(levels.blocks.iter().sum::<usize>(), dynamic(&frame));
+    assert_eq!(levels.springs.iter().sum::<usize>(), live(&frame));
+    assert!(levels.blocks[0] >= 1);
+    assert!(
+        levels.blocks[1..].iter().sum::<usize>() > 0,
+        "member blocks above the joints' step: {levels:?}"
+    );
+    let share = levels.bond_work_share();
+    assert!(share > 0.0 && share < 1.0, "{share}: {levels:?}");
+    println!("frame-3storey-bcj: {levels:?}, bond work share {share:.3}");
+}
