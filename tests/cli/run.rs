@@ -18,6 +18,9 @@ fn run_writes_a_recording_with_settling_frames_and_a_summary() {
     let stdout = succeed(&mut run_to(model("portal-frame.toml"), &out));
     for want in [
         "stages     integrate -> gravity -> bonds -> damping -> integrate",
+        // 16 dynamic blocks and 394 springs; (284 + 110 / 4) / 394 = 79.1 %.
+        "own steps  1–2×: 10 blocks, 284 springs; 4–8×: 6 blocks, 110 springs \
+         (multi-rate bonds would do 79.1 % of the spring updates)",
         "status     completed",
         "balance    error",
         "stage timings:",
