@@ -9,6 +9,7 @@ use std::sync::atomic::AtomicBool;
 
 use anyhow::Context;
 
+use engine::dynamics::step_levels::{MAX_LEVEL, StepLevels};
 use engine::pipeline::Simulation;
 use engine::record::{FrameSink, Overwrite, Recorder, RunStatus, RunSummary};
 
@@ -294,8 +295,7 @@ pub fn print_header(name: &str, sim: &Simulation) {
 
 /// The blocks by their own critical step, in octaves of the model's, and the
 /// bond work left if each interface stepped at its finer block's rate.
-fn print_step_levels(levels: &engine::dynamics::step_levels::StepLevels) {
-    let last = levels.blocks.len() - 1;
+fn print_step_levels(levels: &StepLevels) {
     let bins: Vec<String> = levels
         .blocks
         .iter()
@@ -303,7 +303,7 @@ fn print_step_levels(levels: &engine::dynamics::step_levels::StepLevels) {
         .enumerate()
         .filter(|(_, (b, s))| **b + **s > 0)
         .map(|(k, (b, s))| {
-            let at = if k == last {
+            let at = if k == MAX_LEVEL {
                 format!("≥{}×", 1u32 << k)
             } else {
                 format!("{}–{}×", 1u32 << k, 1u32 << (k + 1))

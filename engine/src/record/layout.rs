@@ -176,7 +176,6 @@ pub struct SummaryDatasets {
     pub debris_mass: Dataset,
 }
 
-/// Truncates `s` to at most `N` bytes at a character boundary.
 /// The text of a string read from a file. libhdf5 hands back the stored
 /// bytes unchecked, and the string types' `as_str` assumes they are UTF-8: on
 /// a damaged file that would make an invalid `str` (undefined behaviour), so
@@ -185,6 +184,7 @@ pub fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
+/// Truncates `s` to at most `N` bytes at a character boundary.
 pub fn fixed_string<const N: usize>(s: &str) -> FixedUnicode<N> {
     let mut end = s.len().min(N);
     while !s.is_char_boundary(end) {
