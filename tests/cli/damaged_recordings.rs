@@ -20,7 +20,7 @@ use proptest::test_runner::{Config, RngSeed, TestRunner};
 use rayon::prelude::*;
 
 /// Exit status of a recording refused because reading it crashed the HDF5
-/// library (README, "exit status").
+/// library or did not finish (README, "exit status").
 const EXIT_DAMAGED: i32 = 4;
 
 /// The bundled portal frame, short and without settling: a few frames.
@@ -56,6 +56,9 @@ enum Outcome {
     Refused,
     /// Refused as damaged: the check's child process crashed.
     Crashed,
+    /// Refused as damaged: the check's child process did not finish in time
+    /// (libhdf5 looping on the damaged file).
+    Looped,
 }
 
 #[cfg(unix)]
@@ -80,13 +83,16 @@ fn judge(out: &Output, file: &Path, case: &str) -> Outcome {
             Outcome::Refused
         }
         Some(EXIT_DAMAGED) => {
-            assert!(
-                stderr.contains(&format!(
-                    "{name}: the recording is damaged: the HDF5 library crashed reading it (signal "
-                )),
-                "{case}: exit {EXIT_DAMAGED} without the message\n{stderr}"
-            );
-            Outcome::Crashed
+            let damaged = format!("{name}: the recording is damaged: the HDF5 library ");
+            if stderr.contains(&format!("{damaged}crashed reading it (signal ")) {
+                Outcome::Crashed
+            } else if stderr.contains(&format!("{damaged}did not finish reading it in "))
+                && stderr.contains("RUBBLE_CHECK_TIMEOUT_S")
+            {
+                Outcome::Looped
+            } else {
+                panic!("{case}: exit {EXIT_DAMAGED} without the message\n{stderr}")
+            }
         }
         code => panic!("{case}: exit status {code:?}\n{stderr}"),
     }
@@ -408,10 +414,12 @@ fn randomly_damaged_recordings_are_read_or_clearly_refused() {
     let count = |o| outcomes.iter().filter(|&&x| x == o).count();
     println!(
         "damaged recordings: {} runs of {CASES} cases: {} read, {} refused with an error, \
-         {} refused as damaged (libhdf5 crashed or looped in the check); no signal, no panic",
+         {} refused as damaged (libhdf5 crashed: {}, looped: {}); no signal, no panic",
         outcomes.len(),
         count(Outcome::Read),
         count(Outcome::Refused),
-        count(Outcome::Crashed)
+        count(Outcome::Crashed) + count(Outcome::Looped),
+        count(Outcome::Crashed),
+        count(Outcome::Looped)
     );
 }
