@@ -18,6 +18,7 @@ for scene in "${scenes[@]}"; do
     awk -v stem="$stem" '
         /^simulated/ { sim = $2 " s"; wall = $8 " s" }
         /^stage timings:/ { on = 1; next }
+        on && /^    / { next }  # the phases of the stage above
         on && /^  / {
             name = substr($0, 3, 14); sub(/ +$/, "", name)
             for (i = 1; i <= NF; i++) if ($i == "%") share = $(i - 1)

@@ -400,6 +400,7 @@ pub fn print_summary(sim: &Simulation, s: &RunSummary, output: &Path) {
     }
     let total: f64 = s.stages.iter().map(|t| t.seconds).sum::<f64>().max(1e-12);
     println!("stage timings:");
+    let phases = sim.stage_phases();
     for t in &s.stages {
         println!(
             "  {:<14} {:>9.3} s  {:>5.1} %  {:>9} calls",
@@ -408,6 +409,20 @@ pub fn print_summary(sim: &Simulation, s: &RunSummary, output: &Path) {
             100.0 * t.seconds / total,
             t.calls
         );
+        // The phases of the steps this process ran (a resumed run's stage
+        // row also holds the time before its checkpoint), so each share is
+        // of the phases' sum.
+        let own = phases.iter().find(|(name, _)| *name == t.name);
+        let own = own.map_or(&[][..], |(_, p)| p.as_slice());
+        let sum: f64 = own.iter().map(|p| p.1).sum::<f64>().max(1e-12);
+        for &(phase, seconds) in own {
+            println!(
+                "    {:<12} {:>9.3} s  {:>5.1} % of its phases",
+                phase,
+                seconds,
+                100.0 * seconds / sum,
+            );
+        }
     }
     println!("recording  {}", output.display());
 }

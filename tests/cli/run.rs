@@ -129,3 +129,76 @@ fn ctrl_c_stops_the_run_and_leaves_a_readable_recording() {
     ));
     assert!(rec.frame_count() > 50);
 }
+
+/// The contact stage's row of the timing table is followed by its phases,
+/// in step order; they are timed inside the stage, so together they take no
+/// longer than it.
+#[test]
+fn run_prints_the_contact_stage_phases_under_its_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("pile.toml");
+    std::fs::write(
+        &scene,
+        r#"[scene]
+name = "a dropped pile"
+end_time_s = 1.0
+output_interval_s = 0.5
+
+[effects]
+gravity = true
+contacts = true
+
+[settling]
+enabled = false
+
+[time_step]
+step_s = 0.001
+
+[[cuboids.pile]]
+count = 200
+size_m = [0.3, 0.3, 1.0]
+spacing_m = 1.2
+layers = 2
+bottom_m = 0.8
+layer_height_m = 1.2
+seed = 3
+density_kg_m3 = 2500.0
+"#,
+    )
+    .unwrap();
+    let stdout = succeed(&mut run_to(scene, dir.path().join("pile.h5")));
+    let lines: Vec<&str> = stdout.lines().collect();
+    let row = lines
+        .iter()
+        .position(|l| l.trim_start().starts_with("contacts "))
+        .unwrap_or_else(|| panic!("no contacts row in\n{stdout}"));
+    let seconds = |l: &str, name: &str| -> f64 {
+        let rest = l.trim_start().strip_prefix(name).unwrap_or_else(|| {
+            panic!("expected {name:?}, found {l:?} in\n{stdout}");
+        });
+        rest.split_whitespace().next().unwrap().parse().unwrap()
+    };
+    let stage = seconds(lines[row], "contacts");
+    let names = [
+        "broad phase",
+        "narrow phase",
+        "islands",
+        "constraints",
+        "solve",
+        "write-back",
+    ];
+    let mut sum = 0.0;
+    for (k, name) in names.iter().enumerate() {
+        let line = lines[row + 1 + k];
+        assert!(line.ends_with("% of its phases"), "{line:?}");
+        let s = seconds(line, name);
+        assert!(s >= 0.0, "{line:?}");
+        sum += s;
+    }
+    assert!(sum > 0.0, "the phases were timed:\n{stdout}");
+    // Printed to the millisecond: seven roundings of at most half of one.
+    assert!(
+        sum <= stage + 0.004,
+        "phases {sum} s in a stage of {stage} s"
+    );
+}

@@ -128,6 +128,21 @@ pub struct PhaseTimes {
     pub write_back: f64,
 }
 
+impl PhaseTimes {
+    /// The phases with their names, in the order a step runs them (the
+    /// write-back includes the sleep update and the warm-start cache).
+    pub fn named(&self) -> Vec<(&'static str, f64)> {
+        vec![
+            ("broad phase", self.broad),
+            ("narrow phase", self.narrow),
+            ("islands", self.islands),
+            ("constraints", self.build),
+            ("solve", self.solve),
+            ("write-back", self.write_back),
+        ]
+    }
+}
+
 /// Contact detection and impact resolution between free blocks and the ground.
 #[derive(Debug, Default)]
 pub struct ContactSolver {

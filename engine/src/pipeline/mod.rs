@@ -305,6 +305,16 @@ impl Simulation {
         &self.header
     }
 
+    /// The phases of each stage that times them ([`Stage::phases`]), by the
+    /// stage's timing name: where inside a stage its time went.
+    pub fn stage_phases(&self) -> Vec<(&'static str, Vec<(&'static str, f64)>)> {
+        self.stages
+            .iter()
+            .map(|t| (t.stage.timing_name(), t.stage.phases()))
+            .filter(|(_, p)| !p.is_empty())
+            .collect()
+    }
+
     /// Names of the stages in the order they run.
     pub fn stage_names(&self) -> Vec<&'static str> {
         self.stages.iter().map(|t| t.stage.name()).collect()

@@ -55,6 +55,12 @@ pub trait Stage: Send {
     fn timing_name(&self) -> &'static str {
         self.name()
     }
+    /// Wall time of the stage's own phases so far \[s\], named, for the
+    /// timing table (`rubble run` prints them under the stage's row); empty
+    /// for a stage that is one piece.
+    fn phases(&self) -> Vec<(&'static str, f64)> {
+        Vec::new()
+    }
     /// One step of the effect, on the parts of the world `ctx` lends (see
     /// [`StepContext`]: the step parameters read-only, each part apart).
     fn run(&mut self, ctx: &mut StepContext<'_>) -> Result<(), StageError>;

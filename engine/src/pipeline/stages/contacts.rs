@@ -110,6 +110,10 @@ impl Stage for Contacts {
         "contacts"
     }
 
+    fn phases(&self) -> Vec<(&'static str, f64)> {
+        self.solver.times.named()
+    }
+
     /// The solver's state between steps, the pair filter (the topology
     /// changes not yet taken travel with the world) and the countdown to the
     /// next solve.
